@@ -1,0 +1,1 @@
+"""Base-reaction-minimising point-to-point planner for redundant space manipulators."""
