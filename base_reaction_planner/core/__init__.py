@@ -1,0 +1,1 @@
+"""The ROS-free planning core: numpy and scipy only."""

@@ -1,0 +1,89 @@
+"""The baselines every optimised plan is compared with.
+
+* ``fixed``: q_r held at its start value; q_n from exact IK (redundancy unused).
+* ``pinv``: q̇ = J⁺ v (Moore–Penrose, least joint-velocity norm); q_r integrated
+  by RK4 on the output grid, q_n from exact IK, q̇ = J⁺v exactly at every sample.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .cost import CostWeights
+from .kinematics import chain_motion, jacobian_dot, jacobian_of_motion
+from .plan import Plan, assemble
+from .problem import PlanningProblem
+
+PINV_SUBSTEPS = 2
+"""RK4 steps per output interval for the ``pinv`` redundant-joint integration."""
+
+def plan_fixed(problem: PlanningProblem, weights: CostWeights, cost: str, combined: CostWeights | None = None) -> Plan:
+    """Redundant joints held still: q̇_r = 0."""
+    started = time.perf_counter()
+    path, resolver = problem.path(), problem.resolver()
+    red = list(resolver.split.redundant)
+    t = problem.sample_times()
+    r, v, a = path.evaluate(t)
+    qr = np.tile(problem.start_positions[red], (t.size, 1))
+    q = resolver.track(t, r, qr, problem.start_positions)
+    zero = np.zeros_like(qr)
+    qd = resolver.velocities(q, v, zero)
+    qdd = resolver.accelerations(q, qd, a, zero)
+    return assemble(problem, "fixed", cost, weights, t, q, qd, qdd, started, 0, combined=combined)
+
+def pinv_rates(problem: PlanningProblem, q: np.ndarray, v: np.ndarray, vdot: np.ndarray | None = None):
+    """(q̇, q̈) of q̇ = J⁺ v for batches q (N, m), v (N, 3); q̈ = d/dt(J⁺v) when vdot is given."""
+    chain = problem.chain
+    mo = chain_motion(chain, q)
+    jac = jacobian_of_motion(chain, mo)
+    jt = np.swapaxes(jac, 1, 2)
+    gram = jac @ jt
+    y = np.linalg.solve(gram, v[:, :, None])
+    qd = (jt @ y)[:, :, 0]
+    if vdot is None:
+        return qd, None
+
+    jd = jacobian_dot(chain, q, qd).reshape(jac.shape)
+    gram_dot = jd @ jt + jac @ np.swapaxes(jd, 1, 2)
+    ydot = np.linalg.solve(gram, vdot[:, :, None] - gram_dot @ y)
+    qdd = (np.swapaxes(jd, 1, 2) @ y + jt @ ydot)[:, :, 0]
+    return qd, qdd
+
+def plan_pinv(problem: PlanningProblem, weights: CostWeights, cost: str, combined: CostWeights | None = None) -> Plan:
+    """Least-norm joint velocities q̇ = J⁺ v along the path."""
+    started = time.perf_counter()
+    path, resolver = problem.path(), problem.resolver()
+    red = list(resolver.split.redundant)
+    non = list(resolver.split.nonredundant)
+    t = problem.sample_times()
+    q = np.empty((t.size, problem.chain.dof))
+    q[0] = problem.start_positions
+    current = q[0].copy()
+
+    def rate(time_s: float, qr: np.ndarray) -> np.ndarray:
+        nonlocal current
+        r, v, _ = path.evaluate(time_s)
+        current = resolver.solve_positions([time_s], r, qr, current[non])[0]
+        return pinv_rates(problem, current[None], v)[0][0, red]
+
+    for k in range(t.size - 1):
+        h = (t[k + 1] - t[k]) / PINV_SUBSTEPS
+        qr = q[k, red].copy()
+        s = t[k]
+        for _ in range(PINV_SUBSTEPS):
+            k1 = rate(s, qr)
+            k2 = rate(s + h / 2, qr + h / 2 * k1)
+            k3 = rate(s + h / 2, qr + h / 2 * k2)
+            k4 = rate(s + h, qr + h * k3)
+            qr = qr + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            s += h
+        r = path.evaluate(t[k + 1])[0]
+        q[k + 1] = resolver.solve_positions(t[k + 1 : k + 2], r, qr, q[k, non])[0]
+    r, v, a = path.evaluate(t)
+    qd_full, _ = pinv_rates(problem, q, v)
+    qd = resolver.velocities(q, v, qd_full[:, red])
+    _, qdd_full = pinv_rates(problem, q, v, a)
+    qdd = resolver.accelerations(q, qd, a, qdd_full[:, red])
+    return assemble(problem, "pinv", cost, weights, t, q, qd, qdd, started, 0, combined=combined)

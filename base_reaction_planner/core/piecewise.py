@@ -1,0 +1,53 @@
+"""Piecewise-polynomial motion of the redundant joints: q̇_r = C f(τ), eqs. (23)–(25).
+
+On segment j, with local time τ = t − t_j and f(τ) = [1, τ, …, τ^k]ᵀ,
+q̇_r = C_j f(τ), q_r = q_r(t_j) + C_j F(τ) with F = ∫f, q̈_r = C_j ḟ(τ).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def shape_functions(tau, degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(F, f, ḟ), each (N, k+1): ∫f, f = [1, τ, …, τ^k] and its derivative, at τ [s]."""
+    tau = np.atleast_1d(np.asarray(tau, dtype=float))[:, None]
+    j = np.arange(degree + 1)[None, :]
+    f = tau**j
+    big_f = tau ** (j + 1) / (j + 1)
+    fdot = np.where(j > 0, j * tau ** np.maximum(j - 1, 0), 0.0)
+    return big_f, f, fdot
+
+
+@dataclass(frozen=True)
+class Segment:
+    start: float  # t_j [s]
+    end: float  # t_{j+1} [s]
+    position: np.ndarray  # q_r(t_j), (r,)
+    coefficients: np.ndarray  # C_j, (r, k+1)
+
+    def evaluate(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_r, q̇_r, q̈_r), each (N, r), at times t inside the segment."""
+        big_f, f, fdot = shape_functions(np.asarray(t) - self.start, self.coefficients.shape[1] - 1)
+        c = self.coefficients
+        return self.position + big_f @ c.T, f @ c.T, fdot @ c.T
+
+    def end_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        qr, qdr, qddr = self.evaluate(self.end)
+        return qr[0], qdr[0], qddr[0]
+
+
+def sample_segments(segments: list[Segment], t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Evaluate a chain of segments at t; a time on a boundary takes the later segment (right limit)."""
+    starts = np.array([s.start for s in segments])
+    index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1)
+    r = segments[0].position.size
+    out = [np.empty((t.size, r)) for _ in range(3)]
+    for j, seg in enumerate(segments):
+        mask = index == j
+        if np.any(mask):
+            for arr, value in zip(out, seg.evaluate(t[mask])):
+                arr[mask] = value
+    return tuple(out)

@@ -1,0 +1,204 @@
+"""What every method returns: sampled joint motion, the base reaction it causes, a summary."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .cost import CostWeights, combined_weights
+from .kinematics import forward_kinematics
+from .newton_euler import inverse_dynamics, momentum
+from .problem import PlanningProblem
+
+
+@dataclass(frozen=True)
+class Jump:
+    """A step change of joint velocity at ``time``: an impulse on the base.
+
+    ``impulse_force`` = −ΔP [N s] and ``impulse_moment`` = −ΔL₀ [N m s] (about
+    the base origin): what the arm delivers to the base in that instant.
+    """
+
+    time: float
+    velocity_before: np.ndarray
+    velocity_after: np.ndarray
+    impulse_force: np.ndarray
+    impulse_moment: np.ndarray
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """The per-step optimiser's own view: (F₀, N₀) at each step end (left limit)."""
+
+    time: np.ndarray  # (K,) [s]
+    base_force: np.ndarray  # (K, 3) [N]
+    base_moment: np.ndarray  # (K, 3) [N m]
+    evaluations: np.ndarray  # (K,) cost evaluations per step
+
+
+@dataclass(frozen=True)
+class PlanSummary:
+    """Figures of merit of a plan (SI units, base frame)."""
+
+    peak_force: float
+    peak_moment: float
+    rms_force: float
+    rms_moment: float
+    cost_integral: float  # ∫B dt of the plan's own cost case
+    cost_integrals: dict  # ∫B dt per case: "force" [N² s], "moment" [N² m² s], "combined" [s] when weights known
+    impulse_count: int
+    max_impulse_force: float  # largest |−ΔP| of one jump [N s]
+    max_impulse_moment: float  # largest |−ΔL₀| of one jump [N m s]
+    total_impulse_force: float  # Σ|−ΔP| over jumps [N s]
+    total_impulse_moment: float  # Σ|−ΔL₀| over jumps [N m s]
+    max_tracking_error: float  # max |r(t) − g(q)| over the samples [m]
+    start_speed: float  # max |q̇_i| at t = 0
+    end_speed: float  # max |q̇_i| at t = T
+    planning_time: float  # wall time [s]
+    evaluations: int  # base-wrench evaluations spent planning
+
+    def as_dict(self) -> dict:
+        return {k: (dict(v) if isinstance(v, dict) else v) for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned motion sampled on the output grid.
+
+    ``base_force``/``base_moment`` are the RNEA of the sampled (q, q̇, q̈)
+    exactly: what the base would feel if a controller followed the samples.
+    """
+
+    problem: PlanningProblem
+    method: str
+    cost: str
+    weights: CostWeights
+    time: np.ndarray  # (N,) [s]
+    positions: np.ndarray  # (N, m)
+    velocities: np.ndarray  # (N, m)
+    accelerations: np.ndarray  # (N, m)
+    ee_position: np.ndarray  # (N, 3) g(q) [m]
+    ee_target: np.ndarray  # (N, 3) r(t) [m]
+    base_force: np.ndarray  # (N, 3) F₀ [N]
+    base_moment: np.ndarray  # (N, 3) N₀ [N m]
+    joint_efforts: np.ndarray  # (N, m)
+    summary: PlanSummary
+    jumps: tuple[Jump, ...] = ()
+    steps: StepRecord | None = None
+    executable: bool = True
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def joint_names(self) -> list[str]:
+        return self.problem.chain.joint_names
+
+    @property
+    def base_frame(self) -> str:
+        return self.problem.chain.base_frame
+
+    def with_combined_integral(self, weights: CostWeights) -> "Plan":
+        """The same plan with ∫B dt of the combined case filled in."""
+        integrals = dict(self.summary.cost_integrals)
+        integrals["combined"] = integrate(self.time, weights.evaluate(self.base_force, self.base_moment))
+        summary = PlanSummary(**{**self.summary.__dict__, "cost_integrals": integrals})
+        return Plan(**{**self.__dict__, "summary": summary})
+
+
+def integrate(t: np.ndarray, y: np.ndarray) -> float:
+    """Trapezoidal ∫ y dt on the output grid."""
+    return float(np.trapezoid(y, t))
+
+
+def mean_square(t: np.ndarray, vectors: np.ndarray) -> float:
+    """Time average of |x|² over [t₀, t_N]."""
+    return integrate(t, np.sum(vectors * vectors, axis=1)) / float(t[-1] - t[0])
+
+
+def jump_at(problem: PlanningProblem, t: float, q: np.ndarray, before: np.ndarray, after: np.ndarray) -> Jump:
+    """The impulse (−ΔP, −ΔL₀) that a velocity step before → after at q delivers to the base."""
+    p0, l0 = momentum(problem.chain, q, before)
+    p1, l1 = momentum(problem.chain, q, after)
+    return Jump(float(t), np.array(before), np.array(after), -(p1 - p0)[0], -(l1 - l0)[0])
+
+
+def assemble(
+    problem: PlanningProblem,
+    method: str,
+    cost: str,
+    weights: CostWeights,
+    t: np.ndarray,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    started: float,
+    evaluations: int,
+    jumps: tuple[Jump, ...] = (),
+    steps: StepRecord | None = None,
+    executable: bool = True,
+    notes: tuple[str, ...] = (),
+    combined: CostWeights | None = None,
+) -> Plan:
+    """Evaluate the base reaction at the samples and summarise; ``started`` = time.perf_counter() at start."""
+    dyn = inverse_dynamics(problem.chain, q, qd, qdd)
+    force, moment = dyn.base_force, dyn.base_moment
+    target = problem.path().evaluate(t)[0]
+    ee = forward_kinematics(problem.chain, q)
+    fmag, nmag = np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1)
+    duration = float(t[-1] - t[0])
+    integrals = {
+        "force": integrate(t, fmag**2),
+        "moment": integrate(t, nmag**2),
+    }
+    if combined is not None:
+        integrals["combined"] = integrate(t, combined.evaluate(force, moment))
+    own = integrate(t, weights.evaluate(force, moment))
+    jf = [float(np.linalg.norm(j.impulse_force)) for j in jumps]
+    jm = [float(np.linalg.norm(j.impulse_moment)) for j in jumps]
+    summary = PlanSummary(
+        peak_force=float(fmag.max()),
+        peak_moment=float(nmag.max()),
+        rms_force=float(np.sqrt(integrate(t, fmag**2) / duration)),
+        rms_moment=float(np.sqrt(integrate(t, nmag**2) / duration)),
+        cost_integral=own,
+        cost_integrals=integrals,
+        impulse_count=len(jumps),
+        max_impulse_force=max(jf, default=0.0),
+        max_impulse_moment=max(jm, default=0.0),
+        total_impulse_force=float(sum(jf)),
+        total_impulse_moment=float(sum(jm)),
+        max_tracking_error=float(np.max(np.linalg.norm(ee - target, axis=1))),
+        start_speed=float(np.max(np.abs(qd[0]))),
+        end_speed=float(np.max(np.abs(qd[-1]))),
+        planning_time=time.perf_counter() - started,
+        evaluations=int(evaluations),
+    )
+    return Plan(
+        problem=problem,
+        method=method,
+        cost=cost,
+        weights=weights,
+        time=t,
+        positions=q,
+        velocities=qd,
+        accelerations=qdd,
+        ee_position=ee,
+        ee_target=target,
+        base_force=force,
+        base_moment=moment,
+        joint_efforts=dyn.joint_efforts,
+        summary=summary,
+        jumps=tuple(jumps),
+        steps=steps,
+        executable=executable,
+        notes=tuple(notes),
+    )
+
+
+def combined_from(force_plan: Plan, moment_plan: Plan) -> CostWeights:
+    """Eqs. (38)–(39): weights from the ``force`` and ``moment`` plans of one method."""
+    return combined_weights(
+        mean_square(force_plan.time, force_plan.base_force),
+        mean_square(moment_plan.time, moment_plan.base_moment),
+    )

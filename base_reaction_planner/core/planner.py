@@ -1,0 +1,77 @@
+"""One entry point for every method: :func:`plan` and :func:`plan_cases`."""
+
+from __future__ import annotations
+
+from .baselines import plan_fixed, plan_pinv
+from .cost import COST_CASES, CostWeights, case_weights
+from .errors import InvalidRequest, JointLimitViolation
+from .plan import Plan, combined_from
+from .problem import PlanningProblem
+from .stepwise import plan_stepwise
+
+METHODS = ("local", "report", "fixed", "pinv")
+"""Planning methods; see the README for what each does."""
+
+DEFAULT_METHOD = "local"
+
+
+def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights, combined: CostWeights | None) -> Plan:
+    if method in ("report", "local"):
+        return plan_stepwise(problem, weights, cost, method, combined)
+    if method == "fixed":
+        return plan_fixed(problem, weights, cost, combined)
+    if method == "pinv":
+        return plan_pinv(problem, weights, cost, combined)
+    raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
+
+
+def check_limits(plan: Plan) -> Plan:
+    """Raise :class:`JointLimitViolation` if any sample leaves the position or velocity limits."""
+    chain = plan.problem.chain
+    names = chain.joint_names
+    for label, values, low, high in (
+        ("position", plan.positions, chain.lower_limits, chain.upper_limits),
+        ("velocity", plan.velocities, -chain.velocity_limits, chain.velocity_limits),
+    ):
+        bad = (values < low) | (values > high)
+        if bad.any():
+            k, j = divmod(int(bad.argmax()), values.shape[1])
+            raise JointLimitViolation(
+                f"method {plan.method!r} takes {names[j]} to {label} {values[k, j]:.6g} at t = {plan.time[k]:.4g} s, "
+                f"outside [{low[j]:.6g}, {high[j]:.6g}]"
+            )
+    return plan
+
+
+def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = "combined",
+         weights: CostWeights | None = None) -> Plan:
+    """Plan one motion.
+
+    ``cost`` is ``force``, ``moment`` or ``combined`` (eqs. 33–39). For
+    ``combined`` without explicit ``weights`` the force and moment plans of the
+    same method are made first to fix w₁, w₂ (eq. 39). Explicit ``weights``
+    override the case's own.
+    """
+    if method not in METHODS:
+        raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
+    if cost not in COST_CASES:
+        raise InvalidRequest(f"unknown cost {cost!r}; known costs: {', '.join(COST_CASES)}")
+    if weights is None and cost == "combined":
+        return plan_cases(problem, method, ("combined",))["combined"]
+    if weights is None:
+        weights = case_weights(cost)
+    return check_limits(_run(problem, method, cost, weights, None))
+
+
+def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
+    """Plans for several cost cases of one method, each summary carrying ∫B dt of all three cases."""
+    for case in cases:
+        if case not in COST_CASES:
+            raise InvalidRequest(f"unknown cost {case!r}; known costs: {', '.join(COST_CASES)}")
+    force = plan(problem, method, "force")
+    moment = plan(problem, method, "moment")
+    combined = combined_from(force, moment)
+    out = {"force": force.with_combined_integral(combined), "moment": moment.with_combined_integral(combined)}
+    if "combined" in cases:
+        out["combined"] = check_limits(_run(problem, method, "combined", combined, combined))
+    return {case: out[case] for case in cases}

@@ -1,0 +1,120 @@
+"""A point-to-point planning request and the settings every method shares."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .chain import SerialChain
+from .cycloid import ROOTS, CycloidProfile
+from .errors import InvalidRequest, InvalidStartState
+from .kinematics import forward_kinematics
+from .path import StraightLinePath
+from .redundancy import JointSplit, Resolver
+
+
+@dataclass(frozen=True)
+class HookeJeevesOptions:
+    """Direct search of §6.5: initial step [rad/s per coefficient], stop below ``tolerance``."""
+
+    initial_step: float = 0.1
+    tolerance: float = 1e-7
+    max_evaluations: int = 2000
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """Settings shared by the methods; defaults are the report's where it has one."""
+
+    time_step: float = 0.1  # optimisation step Δt [s] (§8.3)
+    sample_period: float = 0.01  # output grid [s], independent of Δt
+    cycloid_root: str = "upper"  # "upper": the report's c; "lower": the other root
+    shape_degree: int = 1  # k in f = [1, t, …, t^k], eq. (25); the report: 1
+    ik_tolerance: float = 1e-10  # |r(t) − g(q)| [m] every sample must meet
+    max_condition: float = 1e8  # cond(J_n) above this is a singular path
+    local_brake_time: float = 0.5  # `local`: length of the terminal braking phase [s]
+    step_solver: str = "newton"  # `local`'s per-step optimiser: "newton" or "hooke_jeeves"
+    hooke_jeeves: HookeJeevesOptions = field(default_factory=HookeJeevesOptions)
+
+    def __post_init__(self) -> None:
+        for name in ("time_step", "sample_period", "ik_tolerance", "max_condition"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value <= 0.0:
+                raise InvalidRequest(f"{name} must be a finite number > 0, got {value}")
+        if not np.isfinite(self.local_brake_time) or self.local_brake_time < 0.0:
+            raise InvalidRequest(f"local_brake_time must be finite and >= 0 s, got {self.local_brake_time}")
+        if self.cycloid_root not in ROOTS:
+            raise InvalidRequest(f"cycloid_root must be one of {ROOTS}, got {self.cycloid_root!r}")
+        if int(self.shape_degree) != self.shape_degree or self.shape_degree < 0:
+            raise InvalidRequest(f"shape_degree must be an integer >= 0, got {self.shape_degree}")
+        if self.step_solver not in ("newton", "hooke_jeeves"):
+            raise InvalidRequest(f"step_solver must be 'newton' or 'hooke_jeeves', got {self.step_solver!r}")
+
+
+@dataclass(frozen=True)
+class PlanningProblem:
+    """Move the end effector in a straight line from FK(start) to ``goal``, rest to rest."""
+
+    chain: SerialChain
+    start_positions: np.ndarray  # q₀ [rad | m], at rest
+    goal: np.ndarray  # r_f in the base frame [m]
+    duration: float  # T [s]
+    max_acceleration: float  # |v̇|max [m/s²]
+    redundant_joints: tuple[str, ...] = ("joint_1",)
+    settings: PlannerSettings = field(default_factory=PlannerSettings)
+
+    def __post_init__(self) -> None:
+        q0 = np.asarray(self.start_positions, dtype=float)
+        if q0.shape != (self.chain.dof,):
+            raise InvalidStartState(
+                f"start_positions needs {self.chain.dof} values ({', '.join(self.chain.joint_names)}), got {q0.size}"
+            )
+        if not np.all(np.isfinite(q0)):
+            raise InvalidStartState(f"start_positions must be finite, got {q0.tolist()}")
+        low, high = self.chain.lower_limits, self.chain.upper_limits
+        outside = (q0 < low) | (q0 > high)
+        if np.any(outside):
+            k = int(np.argmax(outside))
+            raise InvalidStartState(
+                f"start position of {self.chain.joint_names[k]} = {q0[k]:.6g} is outside its limits "
+                f"[{low[k]:.6g}, {high[k]:.6g}]"
+            )
+        goal = np.asarray(self.goal, dtype=float)
+        if goal.shape != (3,) or not np.all(np.isfinite(goal)):
+            raise InvalidRequest(f"goal must be 3 finite coordinates [m], got {np.ravel(goal).tolist()}")
+        object.__setattr__(self, "start_positions", q0)
+        object.__setattr__(self, "goal", goal)
+        object.__setattr__(self, "redundant_joints", tuple(self.redundant_joints))
+        for name in ("duration", "max_acceleration"):
+            value = float(getattr(self, name))
+            if not np.isfinite(value) or value <= 0.0:
+                raise InvalidRequest(f"{name} must be a finite number > 0, got {value}")
+            object.__setattr__(self, name, value)
+
+    @property
+    def start_point(self) -> np.ndarray:
+        """r_i = g(q₀) [m]."""
+        return forward_kinematics(self.chain, self.start_positions)
+
+    def path(self) -> StraightLinePath:
+        """The cycloid-timed straight line of §5."""
+        start = self.start_point
+        distance = float(np.linalg.norm(self.goal - start))
+        profile = CycloidProfile.solve(self.duration, distance, self.max_acceleration, self.settings.cycloid_root)
+        return StraightLinePath(start, self.goal, profile)
+
+    def split(self) -> JointSplit:
+        return JointSplit.from_names(self.chain, self.redundant_joints)
+
+    def resolver(self) -> Resolver:
+        s = self.settings
+        return Resolver(self.chain, self.split(), tolerance=s.ik_tolerance, max_condition=s.max_condition)
+
+    def sample_times(self) -> np.ndarray:
+        """Output grid 0, δ, 2δ, …, T (δ = sample_period; the last interval may be shorter)."""
+        delta = self.settings.sample_period
+        count = int(np.floor(self.duration / delta + 1e-9))
+        t = np.arange(count + 1) * delta
+        t = t[t < self.duration - 1e-9 * max(1.0, self.duration)]
+        return np.append(t, self.duration)

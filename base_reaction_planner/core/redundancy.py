@@ -1,0 +1,156 @@
+"""Redundancy resolution: split q into q_n and q_r, solve q_n along r(t) (§6.1).
+
+Eqs. (18)–(20) in their corrected form (errata):
+
+* (18) Δq_n = J_n⁻¹ (Δr − J_r Δq_r), iterated on the residual r(t) − g(q)
+  until it is below ``tolerance`` (the exact IK that keeps E on the line);
+* (19) q̇_n = J_n⁻¹ (v − J_r q̇_r);
+* (20) q̈_n = J_n⁻¹ (v̇ − J̇ q̇ − J_r q̈_r), with J̇ q̇ = J̇_n q̇_n + J̇_r q̇_r.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .chain import SerialChain
+from .errors import GoalUnreachable, InvalidRequest, SingularPath
+from .kinematics import jacobian_of_motion, chain_motion
+
+TASK_DIM = 3
+"""n: the task is the end-effector position."""
+
+
+@dataclass(frozen=True)
+class JointSplit:
+    """Indices of the redundant joints q_r and the non-redundant joints q_n."""
+
+    redundant: tuple[int, ...]
+    nonredundant: tuple[int, ...]
+
+    @classmethod
+    def from_names(cls, chain: SerialChain, redundant_names) -> "JointSplit":
+        """Split by joint names; needs exactly m − 3 redundant joints."""
+        names = chain.joint_names
+        redundant_names = list(redundant_names)
+        unknown = [n for n in redundant_names if n not in names]
+        if unknown:
+            raise InvalidRequest(f"unknown redundant joint(s) {unknown}; the chain's joints are {names}")
+        if len(set(redundant_names)) != len(redundant_names):
+            raise InvalidRequest(f"redundant joints listed twice: {redundant_names}")
+        want = chain.dof - TASK_DIM
+        if want < 1:
+            raise InvalidRequest(f"a chain of {chain.dof} joints has no redundancy for a 3-D position task")
+        if len(redundant_names) != want:
+            raise InvalidRequest(
+                f"a {chain.dof}-joint chain needs {want} redundant joint(s) for a 3-D task, got {redundant_names}"
+            )
+        red = tuple(sorted(names.index(n) for n in redundant_names))
+        non = tuple(i for i in range(chain.dof) if i not in red)
+        return cls(red, non)
+
+
+@dataclass(frozen=True)
+class Resolver:
+    """Completes joint motion from the redundant joints' motion along a path."""
+
+    chain: SerialChain
+    split: JointSplit
+    tolerance: float = 1e-10  # |r − g(q)| target [m]
+    max_condition: float = 1e8  # bound on cond(J_n)
+    max_iterations: int = 30
+
+    def _check_condition(self, jn: np.ndarray, t: np.ndarray, q: np.ndarray) -> None:
+        cond = np.linalg.cond(jn)
+        bad = ~(cond <= self.max_condition)
+        if np.any(bad):
+            k = int(np.argmax(bad))
+            raise SingularPath(
+                f"J_n is singular along the path at t = {t[k]:.4g} s (condition number {cond[k]:.3g} > "
+                f"{self.max_condition:.3g}) at q = {np.array2string(q[k], precision=5)}"
+            )
+
+    def solve_positions(self, t, targets, qr, qn_guess) -> np.ndarray:
+        """q (N, m) with g(q) = targets, q_r given, by Newton on eq. (18) from ``qn_guess``.
+
+        All N samples are iterated together (batch Newton).
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
+        red, non = list(self.split.redundant), list(self.split.nonredundant)
+        q = np.empty((targets.shape[0], self.chain.dof))
+        q[:, red] = np.asarray(qr, dtype=float).reshape(-1, len(red))
+        q[:, non] = np.asarray(qn_guess, dtype=float).reshape(-1, len(non))
+        for _ in range(self.max_iterations):
+            mo = chain_motion(self.chain, q)
+            residual = targets - mo.ee_position
+            err = np.linalg.norm(residual, axis=1)
+            if np.all(err <= self.tolerance):
+                return q
+            jn = jacobian_of_motion(self.chain, mo)[:, :, non]
+            self._check_condition(jn, t, q)
+            q[:, non] += np.linalg.solve(jn, residual[:, :, None])[:, :, 0]
+        mo = chain_motion(self.chain, q)
+        err = np.linalg.norm(targets - mo.ee_position, axis=1)
+        if np.all(err <= self.tolerance):
+            return q
+        k = int(np.argmax(err))
+        raise GoalUnreachable(
+            f"no joint configuration puts the end effector at {np.array2string(targets[k], precision=4)} m "
+            f"(t = {t[k]:.4g} s): inverse kinematics left {err[k]:.3g} m after {self.max_iterations} iterations; "
+            "the straight line probably leaves the workspace"
+        )
+
+    def track(self, t, targets, qr, q_start) -> np.ndarray:
+        """q along a sampled path, sample by sample from ``q_start`` (continuation).
+
+        Each sample starts Newton from the previous solution plus the
+        first-order step of eq. (22), which keeps the IK branch of q_start.
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
+        qr = np.asarray(qr, dtype=float).reshape(targets.shape[0], -1)
+        red, non = list(self.split.redundant), list(self.split.nonredundant)
+        out = np.empty((targets.shape[0], self.chain.dof))
+        prev = np.asarray(q_start, dtype=float).copy()
+        for k in range(targets.shape[0]):
+            mo = chain_motion(self.chain, prev)
+            jac = jacobian_of_motion(self.chain, mo)[0]
+            jn = jac[:, non]
+            self._check_condition(jn[None], t[k : k + 1], prev[None])
+            dqr = qr[k] - prev[red]
+            dr = targets[k] - mo.ee_position[0]
+            guess = prev[non] + np.linalg.solve(jn, dr - jac[:, red] @ dqr)
+            prev = self.solve_positions(t[k : k + 1], targets[k], qr[k], guess)[0]
+            out[k] = prev
+        return out
+
+    def velocities(self, q, v, qdr) -> np.ndarray:
+        """q̇ (N, m) from eq. (19): q̇_n = J_n⁻¹ (v − J_r q̇_r)."""
+        red, non = list(self.split.redundant), list(self.split.nonredundant)
+        q = np.atleast_2d(q)
+        jac = jacobian_of_motion(self.chain, chain_motion(self.chain, q))
+        qdr = np.asarray(qdr, dtype=float).reshape(q.shape[0], -1)
+        qd = np.empty_like(q)
+        qd[:, red] = qdr
+        rhs = np.asarray(v, dtype=float).reshape(-1, TASK_DIM) - np.einsum("nij,nj->ni", jac[:, :, red], qdr)
+        qd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
+        return qd
+
+    def accelerations(self, q, qd, vdot, qddr) -> np.ndarray:
+        """q̈ (N, m) from eq. (20) (corrected): q̈_n = J_n⁻¹ (v̇ − J̇ q̇ − J_r q̈_r)."""
+        red, non = list(self.split.redundant), list(self.split.nonredundant)
+        q, qd = np.atleast_2d(q), np.atleast_2d(qd)
+        mo = chain_motion(self.chain, q, qd)
+        jac = jacobian_of_motion(self.chain, mo)
+        qddr = np.asarray(qddr, dtype=float).reshape(q.shape[0], -1)
+        qdd = np.empty_like(q)
+        qdd[:, red] = qddr
+        rhs = (
+            np.asarray(vdot, dtype=float).reshape(-1, TASK_DIM)
+            - mo.ee_acceleration
+            - np.einsum("nij,nj->ni", jac[:, :, red], qddr)
+        )
+        qdd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
+        return qdd

@@ -1,0 +1,243 @@
+"""The report's step-by-step optimisation (§6.4) and its velocity-continuous variant.
+
+Each step [t₀, t₁] (Δt = ``time_step``) moves the redundant joints with
+q̇_r = C f(τ), τ = t − t₀ (eq. 24); q_n follows from exact IK on r(t)
+(eq. 18 iterated, with eq. 26 as the predictor); C minimises B = RᵀQR at the
+step end t₁, the only instant the report's cost sees.
+
+* ``report``: every coefficient of C free, as printed. The optimiser then
+  chooses q̇_r afresh at each step start, so q̇_r jumps at every boundary;
+  each jump is an impulse on the base that B never sees. Not executable.
+* ``local``: c₀ = q̇_r(t₀⁻) (velocity continuity), the higher coefficients
+  free; in a terminal braking phase of length ``local_brake_time`` (started
+  at the last step boundary at or before T − local_brake_time) the redundant
+  rate decays as q̇_r(t_b)(1 − 3s² + 2s³), s = (t − t_b)/(T − t_b), so the arm
+  is at rest at T with q̈_r(T) = 0.
+"""
+
+from __future__ import annotations
+
+import time
+from math import comb
+
+import numpy as np
+
+from .cost import CostWeights
+from .hooke_jeeves import hooke_jeeves
+from .newton_euler import base_wrench
+from .path import StraightLinePath
+from .piecewise import Segment, sample_segments, shape_functions
+from .plan import Plan, StepRecord, assemble, jump_at
+from .problem import PlanningProblem
+from .redundancy import Resolver
+from .kinematics import chain_motion, jacobian_of_motion
+
+
+class StepProblem:
+    """B(C) at the end of one step, for a batch of candidate coefficient matrices."""
+
+    def __init__(self, problem: PlanningProblem, path: StraightLinePath, resolver: Resolver, weights: CostWeights,
+                 t0: float, t1: float, q0: np.ndarray, degree: int):
+        self.chain = problem.chain
+        self.resolver = resolver
+        self.weights = weights
+        self.t1 = t1
+        self.red = list(resolver.split.redundant)
+        self.non = list(resolver.split.nonredundant)
+        self.q0 = q0
+        r1, v1, a1 = path.evaluate(t1)
+        self.r1, self.v1, self.a1 = r1[0], v1[0], a1[0]
+        big_f, f, fdot = shape_functions(t1 - t0, degree)
+        self.big_f, self.f, self.fdot = big_f[0], f[0], fdot[0]
+        mo = chain_motion(self.chain, q0)
+        jac = jacobian_of_motion(self.chain, mo)[0]
+        jn_inv = np.linalg.inv(jac[:, self.non])
+        self.dr = jn_inv @ (self.r1 - mo.ee_position[0])  # J_n⁻¹ Δr of eq. (26)
+        self.null = -jn_inv @ jac[:, self.red]  # −J_n⁻¹ J_r of eq. (26)
+        self.evaluations = 0
+        self.sqrt_w = np.sqrt([weights.force] * 3 + [weights.moment] * 3)
+
+    def end_states(self, coefficients: np.ndarray):
+        """(q, q̇, q̈) at t₁ for C of shape (B, r, k+1)."""
+        c = np.asarray(coefficients, dtype=float)
+        dqr = c @ self.big_f
+        qdr = c @ self.f
+        qddr = c @ self.fdot
+        guess = self.q0[self.non] + self.dr + dqr @ self.null.T
+        n = c.shape[0]
+        q = self.resolver.solve_positions(np.full(n, self.t1), np.tile(self.r1, (n, 1)), self.q0[self.red] + dqr, guess)
+        qd = self.resolver.velocities(q, np.tile(self.v1, (n, 1)), qdr)
+        qdd = self.resolver.accelerations(q, qd, np.tile(self.a1, (n, 1)), qddr)
+        return q, qd, qdd
+
+    def residuals(self, coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(√Q R, F₀, N₀) at t₁ for a batch of C; ‖√Q R‖² = B."""
+        q, qd, qdd = self.end_states(coefficients)
+        self.evaluations += q.shape[0]
+        force, moment = base_wrench(self.chain, q, qd, qdd)
+        return np.hstack([force, moment]) * self.sqrt_w, force, moment
+
+
+def _reexpand(coefficients: np.ndarray, shift: float) -> np.ndarray:
+    """The coefficients of the same polynomial q̇_r in τ' = τ − shift (warm start of the next step)."""
+    degree = coefficients.shape[1] - 1
+    out = np.zeros_like(coefficients)
+    for j in range(degree + 1):
+        for i in range(j, degree + 1):
+            out[:, j] += coefficients[:, i] * comb(i, j) * shift ** (i - j)
+    return out
+
+
+def _gauss_newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -> np.ndarray:
+    """Levenberg–Marquardt on √Q R(x) with a forward-difference Jacobian (batched evaluations)."""
+    x = x0.astype(float).copy()
+    res = step.residuals(build(x[None]))[0][0]
+    cost = res @ res
+    lam = 1e-6
+    for _ in range(max_iterations):
+        h = 1e-7 * np.maximum(1.0, np.abs(x))
+        trial = x[None] + np.diag(h)
+        jac = ((step.residuals(build(trial))[0] - res) / h[:, None]).T
+        grad = jac.T @ res
+        jtj = jac.T @ jac
+        improved = False
+        for _ in range(8):
+            dx = -np.linalg.solve(jtj + lam * np.diag(np.diag(jtj) + 1e-12), grad)
+            new_res = step.residuals(build((x + dx)[None]))[0][0]
+            new_cost = new_res @ new_res
+            if new_cost <= cost:
+                x, res, converged = x + dx, new_res, cost - new_cost <= 1e-15 * max(cost, 1e-300)
+                cost = new_cost
+                lam = max(lam / 10.0, 1e-12)
+                improved = True
+                break
+            lam *= 10.0
+        if not improved or converged or np.all(np.abs(dx) <= 1e-12 * np.maximum(1.0, np.abs(x))):
+            break
+    return x
+
+
+def _sample(problem: PlanningProblem, path: StraightLinePath, resolver: Resolver, segments: list[Segment],
+            knot_t: np.ndarray, knot_q: np.ndarray):
+    """(t, q, q̇, q̈) on the output grid from the redundant segments and the step-end knots."""
+    t = problem.sample_times()
+    qr, qdr, qddr = sample_segments(segments, t)
+    r, v, a = path.evaluate(t)
+    non = list(resolver.split.nonredundant)
+    guess = np.column_stack([np.interp(t, knot_t, knot_q[:, j]) for j in non])
+    q = resolver.solve_positions(t, r, qr, guess)
+    if np.max(np.abs(q[:, non] - guess)) > 0.1:
+        q = resolver.track(t, r, qr, problem.start_positions)
+    qd = resolver.velocities(q, v, qdr)
+    qdd = resolver.accelerations(q, qd, a, qddr)
+    return t, q, qd, qdd
+
+
+def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, method: str,
+                  combined: CostWeights | None = None) -> Plan:
+    """Plan with the per-step scheme; ``method`` is ``"report"`` or ``"local"``."""
+    started = time.perf_counter()
+    settings = problem.settings
+    path = problem.path()
+    resolver = problem.resolver()
+    red = list(resolver.split.redundant)
+    r_count, degree = len(red), settings.shape_degree
+    duration, dt = problem.duration, settings.time_step
+    continuous = method == "local"
+    if continuous:
+        brake_start = np.floor(max(duration - settings.local_brake_time, 0.0) / dt + 1e-9) * dt
+    else:
+        brake_start = duration
+    boundaries = list(np.arange(0.0, brake_start - 1e-9 * duration, dt)) + [brake_start]
+    if brake_start < duration - 1e-12:
+        boundaries.append(duration)
+    boundaries = np.array(boundaries)
+    if boundaries[-2] >= boundaries[-1] - 1e-12:  # a zero-length last step
+        boundaries = np.delete(boundaries, -2)
+    q = problem.start_positions.copy()
+    qdr_prev = np.zeros(r_count)
+    coeffs = np.zeros((r_count, degree + 1))
+    segments, knot_t, knot_q = [], [0.0], [q.copy()]
+    step_t, step_f, step_n, step_evals = [], [], [], []
+    evaluations = 0
+    for t0, t1 in zip(boundaries[:-1], boundaries[1:]):
+        if continuous and t0 >= brake_start - 1e-12:
+            length = t1 - t0
+            c = np.zeros((r_count, 4))
+            c[:, 0] = qdr_prev
+            c[:, 2] = -3.0 * qdr_prev / length**2
+            c[:, 3] = 2.0 * qdr_prev / length**3
+            seg = Segment(t0, t1, q[red].copy(), c)
+            step = StepProblem(problem, path, resolver, weights, t0, t1, q, 3)
+            q1 = step.end_states(c[None])[0][0]
+            segments.append(seg)
+            knot_t.append(t1)
+            knot_q.append(q1)
+            q = q1
+            continue
+        step = StepProblem(problem, path, resolver, weights, t0, t1, q, degree)
+        if continuous:
+            free0 = coeffs[:, 1:].ravel()
+
+            def build(x, qdr0=qdr_prev):
+                x = np.asarray(x).reshape(-1, r_count, degree)
+                c0 = np.broadcast_to(qdr0[None, :, None], (x.shape[0], r_count, 1))
+                return np.concatenate([c0, x], axis=2)
+        else:
+            free0 = _reexpand(coeffs, t0 - segments[-1].start).ravel() if segments else coeffs.ravel()
+
+            def build(x):
+                return np.asarray(x).reshape(-1, r_count, degree + 1)
+        if free0.size == 0:
+            x = free0
+        elif method == "report" or settings.step_solver == "hooke_jeeves":
+            hj = settings.hooke_jeeves
+
+            def objective(x):
+                res = step.residuals(build(x[None]))[0][0]
+                return float(res @ res)
+
+            x = hooke_jeeves(objective, free0, hj.initial_step, hj.tolerance, hj.max_evaluations).x
+        else:
+            x = _gauss_newton(step, build, free0)
+        c = build(np.asarray(x)[None])[0]
+        _, force, moment = step.residuals(c[None])
+        q1 = step.end_states(c[None])[0][0]
+        segments.append(Segment(t0, t1, q[red].copy(), c))
+        step_t.append(t1)
+        step_f.append(force[0])
+        step_n.append(moment[0])
+        step_evals.append(step.evaluations)
+        evaluations += step.evaluations
+        coeffs = c
+        qdr_prev = segments[-1].end_state()[1]
+        knot_t.append(t1)
+        knot_q.append(q1)
+        q = q1
+    t, qs, qd, qdd = _sample(problem, path, resolver, segments, np.array(knot_t), np.array(knot_q))
+    jumps, notes = [], []
+    if not continuous:
+        v_at = path.evaluate(boundaries[:-1])[1]
+        for j, seg in enumerate(segments):
+            t_j = seg.start
+            q_j = np.array(knot_q[j])
+            before_r = np.zeros(r_count) if j == 0 else segments[j - 1].end_state()[1]
+            after_r = seg.evaluate(t_j)[1][0]
+            before = resolver.velocities(q_j[None], v_at[j][None], before_r[None])[0]
+            after = resolver.velocities(q_j[None], v_at[j][None], after_r[None])[0]
+            if np.max(np.abs(after - before)) > 1e-12:
+                jumps.append(jump_at(problem, t_j, q_j, before, after))
+        if segments:
+            end_v = segments[-1].end_state()[1]
+            if np.max(np.abs(end_v)) > 0.0:
+                jumps.append(jump_at(problem, duration, np.array(knot_q[-1]), qd[-1], np.zeros_like(qd[-1])))
+        notes.append(
+            f"not executable: the redundant joint velocity jumps at {len(jumps)} instants (step boundaries, "
+            "the start, and the stop at T); each jump is an impulse on the base listed in `jumps`"
+        )
+    else:
+        notes.append(f"velocity-continuous; braking phase from t = {brake_start:.4g} s brings the arm to rest at T")
+    steps = StepRecord(np.array(step_t), np.array(step_f).reshape(-1, 3), np.array(step_n).reshape(-1, 3),
+                       np.array(step_evals, dtype=int))
+    return assemble(problem, method, cost, weights, t, qs, qd, qdd, started, evaluations, tuple(jumps), steps,
+                    executable=continuous, notes=tuple(notes), combined=combined)
