@@ -1,0 +1,228 @@
+"""Planner configuration: the parameter table, the params-file reader, model building.
+
+One table (:data:`PARAMETERS`) drives the ROS node's parameter declarations
+and the command line's checks, so both read the same YAML file
+(``config/nasa_4dof.yaml``, ROS 2 params format) the same way. Nested keys
+become dotted names (``robot.dh_a``), as ROS 2 does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .chain import PRISMATIC, REVOLUTE, Link, SerialChain
+from .cost import COST_CASES
+from .cycloid import ROOTS
+from .dh import xyz_rpy_transform
+from .problem import HookeJeevesOptions, PlannerSettings
+
+NODE_NAME = "base_reaction_planner"
+METHOD_NAMES = ("global", "local", "report", "fixed", "pinv")
+PUBLISH_MODES = ("realtime", "burst")
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: default, kind (float, int, str, bool, float[], str[]), meaning, bounds."""
+
+    name: str
+    default: object
+    kind: str
+    description: str
+    low: float | None = None
+    high: float | None = None
+    choices: tuple[str, ...] = ()
+
+
+_HALF_PI = float(np.pi / 2)
+PARAMETERS: tuple[ParameterSpec, ...] = (
+    ParameterSpec("robot.base_frame", "base_link", "str", "frame of the base; wrench and goal are in it"),
+    ParameterSpec("robot.joint_names", ["joint_1", "joint_2", "joint_3", "joint_4"], "str[]", "joint names, base outwards"),
+    ParameterSpec("robot.joint_types", ["revolute"] * 4, "str[]", "revolute or prismatic, one per joint",
+                  choices=(REVOLUTE, PRISMATIC)),
+    ParameterSpec("robot.dh_a", [0.0, 1.0, 0.0, 1.0], "float[]", "standard DH a_i [m]"),
+    ParameterSpec("robot.dh_alpha", [-_HALF_PI, _HALF_PI, _HALF_PI, 0.0], "float[]", "standard DH alpha_i [rad]"),
+    ParameterSpec("robot.dh_d", [0.0] * 4, "float[]", "standard DH d_i [m] (offset for prismatic joints)"),
+    ParameterSpec("robot.dh_theta", [0.0] * 4, "float[]", "standard DH theta_i [rad] (offset for revolute joints)"),
+    ParameterSpec("robot.base_xyz", [0.5, 0.0, 0.0], "float[]", "frame 0 in the base frame: translation [m] (A0)"),
+    ParameterSpec("robot.base_rpy", [0.0, 0.0, 0.0], "float[]", "frame 0 in the base frame: roll, pitch, yaw [rad]"),
+    ParameterSpec("robot.tool_xyz", [0.0, 0.0, 0.0], "float[]", "end-effector point in the last frame [m]"),
+    ParameterSpec("robot.masses", [0.0, 10.0, 0.0, 10.0], "float[]", "mass of body i (moves with frame i) [kg]"),
+    ParameterSpec("robot.centers_of_mass", [0.0, 0.0, 0.0, -0.5, 0.0, 0.0, 0.0, 0.0, 0.0, -0.5, 0.0, 0.0], "float[]",
+                  "x, y, z of each body's centre of mass in its own frame [m], 3 per body"),
+    ParameterSpec("robot.inertias", [0.0] * 6 + [0.01, 0.0, 0.0, 10 / 12, 0.0, 10 / 12] + [0.0] * 6
+                  + [0.01, 0.0, 0.0, 10 / 12, 0.0, 10 / 12], "float[]",
+                  "ixx, ixy, ixz, iyy, iyz, izz of each body about its centre of mass, own frame axes [kg m^2], 6 per body"),
+    ParameterSpec("robot.position_lower", [-1e9] * 4, "float[]", "lower joint position limits [rad or m]"),
+    ParameterSpec("robot.position_upper", [1e9] * 4, "float[]", "upper joint position limits [rad or m]"),
+    ParameterSpec("robot.velocity_limits", [1e9] * 4, "float[]", "joint speed limits [rad/s or m/s], > 0"),
+    ParameterSpec("robot.gravity", [0.0, 0.0, 0.0], "float[]", "gravity in the base frame [m/s^2]; zero in orbit"),
+    ParameterSpec("robot.redundant_joints", ["joint_1"], "str[]", "the redundant joints q_r (m - 3 of them)"),
+    ParameterSpec("start_positions", [0.0, 0.37183426, -1.10714872, 2.1639961], "float[]",
+                  "start configuration used when a request and joint_states give none [rad or m]"),
+    ParameterSpec("goal", [1.2, -0.5, 0.2], "float[]", "default end-effector goal in the base frame [m] (CLI)"),
+    ParameterSpec("duration", 2.0, "float", "default motion time T [s]", low=1e-3, high=1e4),
+    ParameterSpec("max_acceleration", 2.0, "float", "default end-effector |a|max [m/s^2]", low=1e-9, high=1e6),
+    ParameterSpec("time_step", 0.1, "float", "default optimisation step of the per-step methods [s]", low=1e-4, high=1e3),
+    ParameterSpec("cost", "combined", "str", "default cost case", choices=COST_CASES),
+    ParameterSpec("method", "local", "str", "default planning method", choices=METHOD_NAMES),
+    ParameterSpec("sample_period", 0.01, "float", "output sample spacing [s]", low=1e-4, high=10.0),
+    ParameterSpec("cycloid_root", "upper", "str", "cycloid root: upper (report's c) or lower", choices=ROOTS),
+    ParameterSpec("shape_degree", 1, "int", "degree k of the shape functions f = [1, t, ..., t^k]", low=0, high=6),
+    ParameterSpec("ik_tolerance", 1e-10, "float", "end-effector tracking tolerance [m]", low=1e-14, high=1e-3),
+    ParameterSpec("max_condition", 1e8, "float", "cond(J_n) above this is a singular path", low=10.0, high=1e16),
+    ParameterSpec("local_brake_time", 0.5, "float", "local method: terminal braking phase [s]", low=0.0, high=1e4),
+    ParameterSpec("step_solver", "newton", "str", "local method's per-step optimiser",
+                  choices=("newton", "hooke_jeeves")),
+    ParameterSpec("hooke_jeeves.initial_step", 0.1, "float", "Hooke-Jeeves initial step", low=1e-9, high=1e3),
+    ParameterSpec("hooke_jeeves.tolerance", 1e-7, "float", "Hooke-Jeeves final step", low=1e-15, high=1.0),
+    ParameterSpec("hooke_jeeves.max_evaluations", 2000, "int", "Hooke-Jeeves evaluations per step", low=10,
+                  high=10**7),
+    ParameterSpec("wrench_publish_mode", "realtime", "str", "base_wrench playback: realtime or burst (node only)",
+                  choices=PUBLISH_MODES),
+)
+SPECS = {spec.name: spec for spec in PARAMETERS}
+
+
+class ConfigError(ValueError):
+    """A params file or parameter value that cannot be used."""
+
+
+def defaults() -> dict:
+    """Every parameter at its default value."""
+    return {spec.name: (list(spec.default) if isinstance(spec.default, list) else spec.default) for spec in PARAMETERS}
+
+
+def _flatten(tree: dict, prefix: str = "") -> dict:
+    out = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(_flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def check_value(name: str, value):
+    """The value coerced to the parameter's kind, or :class:`ConfigError` saying why not."""
+    spec = SPECS.get(name)
+    if spec is None:
+        raise ConfigError(f"unknown parameter {name!r}")
+    kind = spec.kind
+    try:
+        if kind == "float":
+            if isinstance(value, bool):
+                raise TypeError
+            value = float(value)
+        elif kind == "int":
+            if isinstance(value, bool) or int(value) != value:
+                raise TypeError
+            value = int(value)
+        elif kind == "str":
+            if not isinstance(value, str):
+                raise TypeError
+        elif kind == "float[]":
+            if isinstance(value, (str, bytes)) or any(isinstance(v, bool) for v in value):
+                raise TypeError
+            value = [float(v) for v in value]
+        elif kind == "str[]":
+            if isinstance(value, (str, bytes)) or not all(isinstance(v, str) for v in value):
+                raise TypeError
+            value = list(value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"parameter {name!r} must be of type {kind}, got {value!r}") from None
+    items = value if isinstance(value, list) else [value]
+    if kind in ("float", "int", "float[]") and not all(np.isfinite(v) for v in items):
+        raise ConfigError(f"parameter {name!r} must be finite, got {value!r}")
+    if spec.low is not None and any(v < spec.low for v in items):
+        raise ConfigError(f"parameter {name!r} must be >= {spec.low:g}, got {value!r}")
+    if spec.high is not None and any(v > spec.high for v in items):
+        raise ConfigError(f"parameter {name!r} must be <= {spec.high:g}, got {value!r}")
+    if spec.choices and any(v not in spec.choices for v in items):
+        raise ConfigError(f"parameter {name!r} must be one of {', '.join(spec.choices)}, got {value!r}")
+    return value
+
+
+def read_params_file(path, node_name: str = NODE_NAME) -> dict:
+    """Parameters from a ROS 2 params file, over the defaults; unknown keys are an error."""
+    import yaml  # noqa: PLC0415 - only the file reader needs it
+
+    path = Path(path)
+    try:
+        tree = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"cannot read config {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config {path} is not valid YAML: {exc}") from None
+    if not isinstance(tree, dict):
+        raise ConfigError(f"config {path}: expected '{node_name}: ros__parameters: ...' at the top")
+    section = tree.get(node_name, tree.get("/**"))
+    if not isinstance(section, dict) or not isinstance(section.get("ros__parameters"), dict):
+        raise ConfigError(f"config {path}: expected '{node_name}: ros__parameters: ...' at the top")
+    params = defaults()
+    for name, value in _flatten(section["ros__parameters"]).items():
+        try:
+            params[name] = check_value(name, value)
+        except ConfigError as exc:
+            raise ConfigError(f"config {path}: {exc}") from None
+    build_chain(params)
+    return params
+
+
+def _per_joint(params: dict, name: str, count: int, width: int = 1) -> np.ndarray:
+    values = np.asarray(params[name], dtype=float)
+    if values.size != count * width:
+        raise ConfigError(f"parameter {name!r} needs {count * width} values ({width} per joint), got {values.size}")
+    return values.reshape(count, width) if width > 1 else values
+
+
+def build_chain(params: dict) -> SerialChain:
+    """The :class:`SerialChain` the parameters describe, or :class:`ConfigError`."""
+    names = list(params["robot.joint_names"])
+    m = len(names)
+    if m == 0:
+        raise ConfigError("robot.joint_names is empty")
+    types = list(params["robot.joint_types"])
+    if len(types) != m:
+        raise ConfigError(f"robot.joint_types needs {m} entries, got {len(types)}")
+    a, alpha, d, theta = (_per_joint(params, f"robot.dh_{k}", m) for k in ("a", "alpha", "d", "theta"))
+    masses = _per_joint(params, "robot.masses", m)
+    coms = _per_joint(params, "robot.centers_of_mass", m, 3)
+    inertias = _per_joint(params, "robot.inertias", m, 6)
+    low, high = _per_joint(params, "robot.position_lower", m), _per_joint(params, "robot.position_upper", m)
+    vmax = _per_joint(params, "robot.velocity_limits", m)
+    for key in ("robot.base_xyz", "robot.base_rpy", "robot.tool_xyz", "robot.gravity"):
+        if len(params[key]) != 3:
+            raise ConfigError(f"parameter {key!r} needs 3 values, got {len(params[key])}")
+    links = []
+    try:
+        for i in range(m):
+            ixx, ixy, ixz, iyy, iyz, izz = inertias[i]
+            links.append(Link(names[i], types[i], a[i], alpha[i], d[i], theta[i], masses[i], coms[i],
+                              np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]), low[i], high[i], vmax[i]))
+        tool = np.eye(4)
+        tool[:3, 3] = params["robot.tool_xyz"]
+        return SerialChain(tuple(links), xyz_rpy_transform(params["robot.base_xyz"], params["robot.base_rpy"]), tool,
+                           np.asarray(params["robot.gravity"]), params["robot.base_frame"])
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def build_settings(params: dict, time_step: float | None = None) -> PlannerSettings:
+    """The :class:`PlannerSettings` of the parameters (``time_step`` overrides the default)."""
+    return PlannerSettings(
+        time_step=float(time_step if time_step else params["time_step"]),
+        sample_period=params["sample_period"],
+        cycloid_root=params["cycloid_root"],
+        shape_degree=params["shape_degree"],
+        ik_tolerance=params["ik_tolerance"],
+        max_condition=params["max_condition"],
+        local_brake_time=params["local_brake_time"],
+        step_solver=params["step_solver"],
+        hooke_jeeves=HookeJeevesOptions(params["hooke_jeeves.initial_step"], params["hooke_jeeves.tolerance"],
+                                        params["hooke_jeeves.max_evaluations"]),
+    )
