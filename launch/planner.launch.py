@@ -20,6 +20,8 @@ def generate_launch_description():
         Node(
             package='base_reaction_planner',
             executable='planner_node',
+            # The node name under which config/nasa_4dof.yaml keys its parameters.
+            name='base_reaction_planner',
             output='screen',
             parameters=[params],
         ),
