@@ -44,7 +44,7 @@ base_reaction_planner:
     max_acceleration: 2.0                        # |a|max [m/s^2]
     time_step: 0.1                               # optimisation step, §8.3 [s]
     cost: combined                               # force | moment | combined (eqs. 33-39)
-    method: local                                # global | local | report | fixed | pinv
+    method: global                               # global | local | report | fixed | pinv
     sample_period: 0.01                          # output grid [s]
     cycloid_root: upper                          # upper: the report's c = 0.79; lower: c = -0.24
     shape_degree: 1                              # f = [1, t], eq. (42)
@@ -56,4 +56,8 @@ base_reaction_planner:
       initial_step: 0.1
       tolerance: 1.0e-7
       max_evaluations: 2000
+    global_intervals: 8                          # first spline refinement level
+    global_max_intervals: 128
+    global_tolerance: 1.0e-4                     # relative change of J that ends refinement
+    global_zero_end_acceleration: false          # true: reaction also zero at both ends (converges slowly)
     wrench_publish_mode: realtime                # realtime | burst

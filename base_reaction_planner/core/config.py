@@ -68,7 +68,7 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("max_acceleration", 2.0, "float", "default end-effector |a|max [m/s^2]", low=1e-9, high=1e6),
     ParameterSpec("time_step", 0.1, "float", "default optimisation step of the per-step methods [s]", low=1e-4, high=1e3),
     ParameterSpec("cost", "combined", "str", "default cost case", choices=COST_CASES),
-    ParameterSpec("method", "local", "str", "default planning method", choices=METHOD_NAMES),
+    ParameterSpec("method", "global", "str", "default planning method", choices=METHOD_NAMES),
     ParameterSpec("sample_period", 0.01, "float", "output sample spacing [s]", low=1e-4, high=10.0),
     ParameterSpec("cycloid_root", "upper", "str", "cycloid root: upper (report's c) or lower", choices=ROOTS),
     ParameterSpec("shape_degree", 1, "int", "degree k of the shape functions f = [1, t, ..., t^k]", low=0, high=6),
@@ -81,6 +81,14 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("hooke_jeeves.tolerance", 1e-7, "float", "Hooke-Jeeves final step", low=1e-15, high=1.0),
     ParameterSpec("hooke_jeeves.max_evaluations", 2000, "int", "Hooke-Jeeves evaluations per step", low=10,
                   high=10**7),
+    ParameterSpec("global_intervals", 8, "int", "global method: spline intervals of the first refinement level",
+                  low=2, high=4096),
+    ParameterSpec("global_max_intervals", 128, "int", "global method: refinement stops here at the latest", low=2,
+                  high=65536),
+    ParameterSpec("global_tolerance", 1e-4, "float", "global method: relative change of J that ends refinement",
+                  low=1e-12, high=1.0),
+    ParameterSpec("global_zero_end_acceleration", False, "bool",
+                  "global method: also zero joint accelerations (and so base reaction) at both ends"),
     ParameterSpec("wrench_publish_mode", "realtime", "str", "base_wrench playback: realtime or burst (node only)",
                   choices=PUBLISH_MODES),
 )
@@ -122,6 +130,9 @@ def check_value(name: str, value):
             if isinstance(value, bool) or int(value) != value:
                 raise TypeError
             value = int(value)
+        elif kind == "bool":
+            if not isinstance(value, bool):
+                raise TypeError
         elif kind == "str":
             if not isinstance(value, str):
                 raise TypeError
@@ -225,4 +236,8 @@ def build_settings(params: dict, time_step: float | None = None) -> PlannerSetti
         step_solver=params["step_solver"],
         hooke_jeeves=HookeJeevesOptions(params["hooke_jeeves.initial_step"], params["hooke_jeeves.tolerance"],
                                         params["hooke_jeeves.max_evaluations"]),
+        global_intervals=params["global_intervals"],
+        global_max_intervals=params["global_max_intervals"],
+        global_tolerance=params["global_tolerance"],
+        global_zero_end_acceleration=params["global_zero_end_acceleration"],
     )

@@ -105,6 +105,15 @@ class CycloidProfile:
         p = np.arccos(self.c)
         return float(self.a * (p - self.c * np.sin(p)))
 
+    def time_at(self, p) -> np.ndarray:
+        """t(p) = a(p − c sin p), eq. (4)."""
+        p = np.asarray(p, dtype=float)
+        return self.a * (p - self.c * np.sin(p))
+
+    def knot_times(self, count: int) -> np.ndarray:
+        """``count`` + 1 times splitting [0, T] evenly in p: dense where the profile changes fast."""
+        return self.time_at(np.linspace(0.0, 2.0 * np.pi, count + 1))
+
     def parameter(self, t) -> np.ndarray:
         """p(t) ∈ [0, 2π] solving t = a(p − c sin p), eq. (4), to machine precision."""
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)

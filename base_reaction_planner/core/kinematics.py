@@ -13,6 +13,7 @@ import numpy as np
 
 from .chain import SerialChain
 from .dh import dh_transform
+from .vectors import cross, matvec
 
 
 @dataclass(frozen=True)
@@ -43,12 +44,12 @@ class ChainMotion:
 
     @property
     def ee_velocity(self) -> np.ndarray:
-        return self.velocity[:, -1] + np.cross(self.omega[:, -1], self.tool_offset)
+        return self.velocity[:, -1] + cross(self.omega[:, -1], self.tool_offset)
 
     @property
     def ee_acceleration(self) -> np.ndarray:
         w, s = self.omega[:, -1], self.tool_offset
-        return self.acceleration[:, -1] + np.cross(self.omega_dot[:, -1], s) + np.cross(w, np.cross(w, s))
+        return self.acceleration[:, -1] + cross(self.omega_dot[:, -1], s) + cross(w, cross(w, s))
 
 
 def _batch(chain: SerialChain, x, name: str) -> np.ndarray:
@@ -82,24 +83,24 @@ def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
         else:
             step = dh_transform(link.a, link.alpha, q[:, i] + link.d, link.theta)
         rot[:, i + 1] = rot[:, i] @ step[:, :3, :3]
-        org[:, i + 1] = org[:, i] + np.einsum("nij,nj->ni", rot[:, i], step[:, :3, 3])
+        org[:, i + 1] = org[:, i] + matvec(rot[:, i], step[:, :3, 3])
         z = rot[:, i, :, 2]
         r = org[:, i + 1] - org[:, i]
         zqd = z * qd[:, i, None]
         if link.joint_type == "revolute":
             w[:, i + 1] = w[:, i] + zqd
-            wd[:, i + 1] = wd[:, i] + z * qdd[:, i, None] + np.cross(w[:, i], zqd)
-            v[:, i + 1] = v[:, i] + np.cross(w[:, i + 1], r)
-            a[:, i + 1] = a[:, i] + np.cross(wd[:, i + 1], r) + np.cross(w[:, i + 1], np.cross(w[:, i + 1], r))
+            wd[:, i + 1] = wd[:, i] + z * qdd[:, i, None] + cross(w[:, i], zqd)
+            v[:, i + 1] = v[:, i] + cross(w[:, i + 1], r)
+            a[:, i + 1] = a[:, i] + cross(wd[:, i + 1], r) + cross(w[:, i + 1], cross(w[:, i + 1], r))
         else:
             w[:, i + 1] = w[:, i]
             wd[:, i + 1] = wd[:, i]
-            v[:, i + 1] = v[:, i] + np.cross(w[:, i], r) + zqd
+            v[:, i + 1] = v[:, i] + cross(w[:, i], r) + zqd
             a[:, i + 1] = (
                 a[:, i]
-                + np.cross(wd[:, i], r)
-                + np.cross(w[:, i], np.cross(w[:, i], r))
-                + 2.0 * np.cross(w[:, i], zqd)
+                + cross(wd[:, i], r)
+                + cross(w[:, i], cross(w[:, i], r))
+                + 2.0 * cross(w[:, i], zqd)
                 + z * qdd[:, i, None]
             )
     tool = np.einsum("nij,j->ni", rot[:, -1], chain.tool_transform[:3, 3])
@@ -131,7 +132,7 @@ def jacobian_of_motion(chain: SerialChain, mo: ChainMotion) -> np.ndarray:
     """J, shape (N, 3, m), from an already computed :class:`ChainMotion`."""
     z = mo.axes
     lever = mo.ee_position[:, None, :] - mo.origins[:, :-1]
-    jac = np.where(chain.is_revolute[None, :, None], np.cross(z, lever), z)
+    jac = np.where(chain.is_revolute[None, :, None], cross(z, lever), z)
     return np.swapaxes(jac, 1, 2)
 
 
@@ -146,10 +147,10 @@ def jacobian_dot(chain: SerialChain, q, qd) -> np.ndarray:
     single = np.ndim(q) == 1
     mo = chain_motion(chain, q, qd)
     z = mo.axes
-    zdot = np.cross(mo.omega[:, :-1], z)
+    zdot = cross(mo.omega[:, :-1], z)
     lever = mo.ee_position[:, None, :] - mo.origins[:, :-1]
     lever_dot = mo.ee_velocity[:, None, :] - mo.velocity[:, :-1]
-    rev = np.cross(zdot, lever) + np.cross(z, lever_dot)
+    rev = cross(zdot, lever) + cross(z, lever_dot)
     jd = np.where(chain.is_revolute[None, :, None], rev, zdot)
     return _squeeze(np.swapaxes(jd, 1, 2), single)
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from .chain import SerialChain
 from .kinematics import ChainMotion, chain_motion
+from .vectors import cross, matvec
 
 
 @dataclass(frozen=True)
@@ -37,10 +38,10 @@ def _body_terms(chain: SerialChain, mo: ChainMotion) -> tuple[np.ndarray, np.nda
         w, wd = mo.omega[:, i + 1], mo.omega_dot[:, i + 1]
         s = rot @ link.com
         centres[:, i] = mo.origins[:, i + 1] + s
-        acc = mo.acceleration[:, i + 1] + np.cross(wd, s) + np.cross(w, np.cross(w, s))
+        acc = mo.acceleration[:, i + 1] + cross(wd, s) + cross(w, cross(w, s))
         forces[:, i] = link.mass * (acc - chain.gravity)
         inertia = rot @ link.inertia @ np.swapaxes(rot, 1, 2)
-        moments[:, i] = np.einsum("nij,nj->ni", inertia, wd) + np.cross(w, np.einsum("nij,nj->ni", inertia, w))
+        moments[:, i] = matvec(inertia, wd) + cross(w, matvec(inertia, w))
     return centres, forces, moments
 
 
@@ -58,9 +59,9 @@ def inverse_dynamics(chain: SerialChain, q, qd, qdd) -> Dynamics:
     axes = mo.axes
     for i in range(m - 1, -1, -1):
         f = f + forces[:, i]
-        n_o = n_o + np.cross(centres[:, i], forces[:, i]) + moments[:, i]
+        n_o = n_o + cross(centres[:, i], forces[:, i]) + moments[:, i]
         if chain.links[i].joint_type == "revolute":
-            about_joint = n_o - np.cross(mo.origins[:, i], f)
+            about_joint = n_o - cross(mo.origins[:, i], f)
             efforts[:, i] = np.einsum("ni,ni->n", axes[:, i], about_joint)
         else:
             efforts[:, i] = np.einsum("ni,ni->n", axes[:, i], f)
@@ -88,8 +89,8 @@ def momentum(chain: SerialChain, q, qd) -> tuple[np.ndarray, np.ndarray]:
         w = mo.omega[:, i + 1]
         s = rot @ link.com
         c = mo.origins[:, i + 1] + s
-        vc = mo.velocity[:, i + 1] + np.cross(w, s)
+        vc = mo.velocity[:, i + 1] + cross(w, s)
         inertia = rot @ link.inertia @ np.swapaxes(rot, 1, 2)
         p += link.mass * vc
-        ang += link.mass * np.cross(c, vc) + np.einsum("nij,nj->ni", inertia, w)
+        ang += link.mass * cross(c, vc) + matvec(inertia, w)
     return p, ang

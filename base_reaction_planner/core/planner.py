@@ -4,18 +4,21 @@ from __future__ import annotations
 
 from .baselines import plan_fixed, plan_pinv
 from .cost import COST_CASES, CostWeights, case_weights
+from .global_optimal import plan_global
 from .errors import InvalidRequest, JointLimitViolation
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
 from .stepwise import plan_stepwise
 
-METHODS = ("local", "report", "fixed", "pinv")
+METHODS = ("global", "local", "report", "fixed", "pinv")
 """Planning methods; see the README for what each does."""
 
-DEFAULT_METHOD = "local"
+DEFAULT_METHOD = "global"
 
 
 def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights, combined: CostWeights | None) -> Plan:
+    if method == "global":
+        return plan_global(problem, weights, cost, combined)
     if method in ("report", "local"):
         return plan_stepwise(problem, weights, cost, method, combined)
     if method == "fixed":

@@ -36,6 +36,10 @@ class PlannerSettings:
     local_brake_time: float = 0.5  # `local`: length of the terminal braking phase [s]
     step_solver: str = "newton"  # `local`'s per-step optimiser: "newton" or "hooke_jeeves"
     hooke_jeeves: HookeJeevesOptions = field(default_factory=HookeJeevesOptions)
+    global_intervals: int = 8  # `global`: spline intervals of the first level
+    global_max_intervals: int = 128  # `global`: refinement stops here at the latest
+    global_tolerance: float = 1e-4  # `global`: relative change of J that ends refinement
+    global_zero_end_acceleration: bool = False  # `global`: q̈ = 0 at both ends too (slower convergence)
 
     def __post_init__(self) -> None:
         for name in ("time_step", "sample_period", "ik_tolerance", "max_condition"):
@@ -48,6 +52,12 @@ class PlannerSettings:
             raise InvalidRequest(f"cycloid_root must be one of {ROOTS}, got {self.cycloid_root!r}")
         if int(self.shape_degree) != self.shape_degree or self.shape_degree < 0:
             raise InvalidRequest(f"shape_degree must be an integer >= 0, got {self.shape_degree}")
+        if int(self.global_intervals) != self.global_intervals or self.global_intervals < 2:
+            raise InvalidRequest(f"global_intervals must be an integer >= 2, got {self.global_intervals}")
+        if self.global_max_intervals < self.global_intervals:
+            raise InvalidRequest("global_max_intervals must be >= global_intervals")
+        if not np.isfinite(self.global_tolerance) or self.global_tolerance <= 0.0:
+            raise InvalidRequest(f"global_tolerance must be a finite number > 0, got {self.global_tolerance}")
         if self.step_solver not in ("newton", "hooke_jeeves"):
             raise InvalidRequest(f"step_solver must be 'newton' or 'hooke_jeeves', got {self.step_solver!r}")
 

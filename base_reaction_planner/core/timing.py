@@ -23,6 +23,14 @@ class TimingLaw(Protocol):
         ...
 
 
+def knot_times(law, count: int) -> np.ndarray:
+    """Breakpoints for a spline over [0, T]: the law's own (``knot_times``) if it has them, else even in t."""
+    own = getattr(law, "knot_times", None)
+    if own is not None:
+        return np.asarray(own(count), dtype=float)
+    return np.linspace(0.0, law.duration, count + 1)
+
+
 def check_duration(duration: float) -> float:
     """A finite, positive duration [s], or ``ValueError``."""
     duration = float(duration)

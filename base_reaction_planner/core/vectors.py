@@ -1,0 +1,21 @@
+"""Small batched 3-vector helpers (faster than np.cross on short batches)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b over the last axis (length 3), broadcasting the leading axes."""
+    out = np.empty(a.shape if a.shape == b.shape else np.broadcast_shapes(a.shape, b.shape))
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
+
+
+def matvec(m: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """m @ v for batches m (..., 3, 3) and v (..., 3)."""
+    return (m @ v[..., None])[..., 0]
