@@ -52,38 +52,36 @@ def pinv_rates(problem: PlanningProblem, q: np.ndarray, v: np.ndarray, vdot: np.
     return qd, qdd
 
 def plan_pinv(problem: PlanningProblem, weights: CostWeights, cost: str, combined: CostWeights | None = None) -> Plan:
-    """Least-norm joint velocities q̇ = J⁺ v along the path."""
+    """Least-norm joint velocities q̇ = J⁺ v along the path.
+
+    The whole joint vector is integrated by RK4 (``PINV_SUBSTEPS`` per output
+    interval); at each sample q_n is then put back on the path by exact IK,
+    and q̇, q̈ are J⁺v and d(J⁺v)/dt at that q.
+    """
     started = time.perf_counter()
     path, resolver = problem.path(), problem.resolver()
     red = list(resolver.split.redundant)
     non = list(resolver.split.nonredundant)
     t = problem.sample_times()
+    r, v, a = path.evaluate(t)
     q = np.empty((t.size, problem.chain.dof))
     q[0] = problem.start_positions
-    current = q[0].copy()
 
-    def rate(time_s: float, qr: np.ndarray) -> np.ndarray:
-        nonlocal current
-        r, v, _ = path.evaluate(time_s)
-        current = resolver.solve_positions([time_s], r, qr, current[non])[0]
-        return pinv_rates(problem, current[None], v)[0][0, red]
+    def rate(time_s: float, state: np.ndarray) -> np.ndarray:
+        return pinv_rates(problem, state[None], path.evaluate(time_s)[1])[0][0]
 
     for k in range(t.size - 1):
         h = (t[k + 1] - t[k]) / PINV_SUBSTEPS
-        qr = q[k, red].copy()
-        s = t[k]
+        state, s = q[k].copy(), t[k]
         for _ in range(PINV_SUBSTEPS):
-            k1 = rate(s, qr)
-            k2 = rate(s + h / 2, qr + h / 2 * k1)
-            k3 = rate(s + h / 2, qr + h / 2 * k2)
-            k4 = rate(s + h, qr + h * k3)
-            qr = qr + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            k1 = rate(s, state)
+            k2 = rate(s + h / 2, state + h / 2 * k1)
+            k3 = rate(s + h / 2, state + h / 2 * k2)
+            k4 = rate(s + h, state + h * k3)
+            state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
             s += h
-        r = path.evaluate(t[k + 1])[0]
-        q[k + 1] = resolver.solve_positions(t[k + 1 : k + 2], r, qr, q[k, non])[0]
-    r, v, a = path.evaluate(t)
-    qd_full, _ = pinv_rates(problem, q, v)
+        q[k + 1] = resolver.solve_positions(t[k + 1 : k + 2], r[k + 1], state[red], state[non])[0]
+    qd_full, qdd_full = pinv_rates(problem, q, v, a)
     qd = resolver.velocities(q, v, qd_full[:, red])
-    _, qdd_full = pinv_rates(problem, q, v, a)
     qdd = resolver.accelerations(q, qd, a, qdd_full[:, red])
     return assemble(problem, "pinv", cost, weights, t, q, qd, qdd, started, 0, combined=combined)

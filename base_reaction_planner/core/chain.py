@@ -15,6 +15,7 @@ Conventions (as the report's appendix):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -96,26 +97,45 @@ class SerialChain:
         """Number of joints m."""
         return len(self.links)
 
-    @property
+    @cached_property
     def joint_names(self) -> list[str]:
         return [link.name for link in self.links]
 
-    @property
+    @cached_property
     def is_revolute(self) -> np.ndarray:
         return np.array([link.joint_type == REVOLUTE for link in self.links])
 
-    @property
+    @cached_property
+    def dh_table(self) -> np.ndarray:
+        """(m, 4) rows a, α, d, θ (offsets for the joint variable)."""
+        return np.array([[link.a, link.alpha, link.d, link.theta] for link in self.links])
+
+    @cached_property
     def lower_limits(self) -> np.ndarray:
         return np.array([link.lower for link in self.links])
 
-    @property
+    @cached_property
     def upper_limits(self) -> np.ndarray:
         return np.array([link.upper for link in self.links])
 
-    @property
+    @cached_property
     def velocity_limits(self) -> np.ndarray:
         return np.array([link.max_velocity for link in self.links])
 
-    @property
+    @cached_property
     def total_mass(self) -> float:
         return float(sum(link.mass for link in self.links))
+
+    @cached_property
+    def masses(self) -> np.ndarray:
+        return np.array([link.mass for link in self.links])
+
+    @cached_property
+    def centres_of_mass(self) -> np.ndarray:
+        """(m, 3) centre of mass of each body in its own frame [m]."""
+        return np.array([link.com for link in self.links])
+
+    @cached_property
+    def inertias(self) -> np.ndarray:
+        """(m, 3, 3) inertia of each body about its centre of mass, own frame axes [kg m²]."""
+        return np.array([link.inertia for link in self.links])

@@ -104,10 +104,11 @@ class PathEvaluator:
         self.q_last = q
         return q
 
-    def states(self, q: np.ndarray, qdr: np.ndarray, qddr: np.ndarray, v: np.ndarray, a: np.ndarray):
-        qd = self.resolver.velocities(q, v, qdr)
-        qdd = self.resolver.accelerations(q, qd, a, qddr)
-        return qd, qdd
+    def motion(self, qr: np.ndarray, qdr: np.ndarray, qddr: np.ndarray):
+        """(q, q̇, q̈) on the sample grid for the redundant joints' motion."""
+        q = self.positions(qr)
+        qd = self.resolver.velocities(q, self.v, qdr)
+        return q, qd, self.resolver.accelerations(q, qd, self.a, qddr)
 
     def outputs(self, q, qd, qdd) -> np.ndarray:
         """[F₀, N₀, q, q̇] per row, shape (rows, 6 + 2m)."""
@@ -145,8 +146,8 @@ class PathEvaluator:
             blocks_qddr.append(qddr_i)
         count = len(blocks_q)
         big_q = np.vstack(blocks_q)
-        qd, qdd = self.states(big_q, np.vstack(blocks_qdr), np.vstack(blocks_qddr),
-                              np.tile(self.v, (count, 1)), np.tile(self.a, (count, 1)))
+        qd = self.resolver.velocities(big_q, np.tile(self.v, (count, 1)), np.vstack(blocks_qdr))
+        qdd = self.resolver.accelerations(big_q, qd, np.tile(self.a, (count, 1)), np.vstack(blocks_qddr))
         y = self.outputs(big_q, qd, qdd).reshape(count, n, -1)
         base = y[0]
         k = base.shape[1]
@@ -338,8 +339,7 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
     basis = SplineBasis.build(t, breaks, problem.settings.global_zero_end_acceleration)
     qr = cost.qr0 + basis.values @ theta
     ev = PathEvaluator(problem, t, _interpolate_q(t, cost.ev.t, cost._linearised(x)[4][0]))
-    q = ev.positions(qr)
-    qd, qdd = ev.states(q, basis.rates @ theta, basis.accelerations @ theta, ev.v, ev.a)
+    q, qd, qdd = ev.motion(qr, basis.rates @ theta, basis.accelerations @ theta)
     refinement = ", ".join(f"{k} intervals: J = {v:.10g}" for k, v in history)
     notes = [f"integral cost, Gauss quadrature per spline interval; refinement {refinement}"]
     if not converged:

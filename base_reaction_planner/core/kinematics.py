@@ -62,48 +62,46 @@ def _batch(chain: SerialChain, x, name: str) -> np.ndarray:
 def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
     """Forward recursion of positions, velocities and accelerations (§6.2).
 
-    ``qd``/``qdd`` default to zero. Units: rad or m per joint type.
+    ``qd``/``qdd`` default to zero. Units: rad or m per joint type. The
+    transforms are chained joint by joint; the rate recursions are sums over
+    the joints inboard of each frame, evaluated for all joints at once.
     """
     q = _batch(chain, q, "q")
-    n = q.shape[0]
+    n, m = q.shape
+    rev = chain.is_revolute
+    dh = chain.dh_table
+    theta = np.where(rev, q + dh[:, 3], dh[:, 3])
+    d = np.where(rev, dh[:, 2], q + dh[:, 2])
+    steps = dh_transform(dh[:, 0], dh[:, 1], d, theta)  # (N, m, 4, 4)
+    frames = np.empty((n, m + 1, 4, 4))
+    frames[:, 0] = chain.base_transform
+    for i in range(m):
+        frames[:, i + 1] = frames[:, i] @ steps[:, i]
+    rot = frames[:, :, :3, :3]
+    org = frames[:, :, :3, 3]
+    tool = matvec(rot[:, -1], chain.tool_transform[:3, 3])
+    zeros = np.zeros((n, m + 1, 3))
+    if qd is None and qdd is None:
+        return ChainMotion(rot, org, zeros, zeros, zeros, zeros, tool)
     qd = np.zeros_like(q) if qd is None else _batch(chain, qd, "qd")
     qdd = np.zeros_like(q) if qdd is None else _batch(chain, qdd, "qdd")
-    m = chain.dof
-    rot = np.empty((n, m + 1, 3, 3))
-    org = np.empty((n, m + 1, 3))
-    w = np.zeros((n, m + 1, 3))
-    wd = np.zeros((n, m + 1, 3))
-    v = np.zeros((n, m + 1, 3))
-    a = np.zeros((n, m + 1, 3))
-    rot[:, 0] = chain.base_transform[:3, :3]
-    org[:, 0] = chain.base_transform[:3, 3]
-    for i, link in enumerate(chain.links):
-        if link.joint_type == "revolute":
-            step = dh_transform(link.a, link.alpha, link.d, q[:, i] + link.theta)
-        else:
-            step = dh_transform(link.a, link.alpha, q[:, i] + link.d, link.theta)
-        rot[:, i + 1] = rot[:, i] @ step[:, :3, :3]
-        org[:, i + 1] = org[:, i] + matvec(rot[:, i], step[:, :3, 3])
-        z = rot[:, i, :, 2]
-        r = org[:, i + 1] - org[:, i]
-        zqd = z * qd[:, i, None]
-        if link.joint_type == "revolute":
-            w[:, i + 1] = w[:, i] + zqd
-            wd[:, i + 1] = wd[:, i] + z * qdd[:, i, None] + cross(w[:, i], zqd)
-            v[:, i + 1] = v[:, i] + cross(w[:, i + 1], r)
-            a[:, i + 1] = a[:, i] + cross(wd[:, i + 1], r) + cross(w[:, i + 1], cross(w[:, i + 1], r))
-        else:
-            w[:, i + 1] = w[:, i]
-            wd[:, i + 1] = wd[:, i]
-            v[:, i + 1] = v[:, i] + cross(w[:, i], r) + zqd
-            a[:, i + 1] = (
-                a[:, i]
-                + cross(wd[:, i], r)
-                + cross(w[:, i], cross(w[:, i], r))
-                + 2.0 * cross(w[:, i], zqd)
-                + z * qdd[:, i, None]
-            )
-    tool = np.einsum("nij,j->ni", rot[:, -1], chain.tool_transform[:3, 3])
+    z = rot[:, :-1, :, 2]  # joint axes z_0 … z_{m−1}
+    lever = org[:, 1:] - org[:, :-1]  # r_j = p_{j+1} − p_j
+    pri = ~rev
+    zqd = z * qd[:, :, None]
+    zqdd = z * qdd[:, :, None]
+    w = zeros.copy()
+    w[:, 1:] = np.cumsum(zqd * rev[None, :, None], axis=1)
+    wd = zeros.copy()
+    wd[:, 1:] = np.cumsum((zqdd + cross(w[:, :-1], zqd)) * rev[None, :, None], axis=1)
+    w_out, wd_out = w[:, 1:], wd[:, 1:]  # ω, ω̇ of frame j+1 (= of frame j across a prismatic joint)
+    dv = cross(w_out, lever) + zqd * pri[None, :, None]
+    da = cross(wd_out, lever) + cross(w_out, cross(w_out, lever))
+    da += (2.0 * cross(w_out, zqd) + zqdd) * pri[None, :, None]
+    v = zeros.copy()
+    v[:, 1:] = np.cumsum(dv, axis=1)
+    a = zeros.copy()
+    a[:, 1:] = np.cumsum(da, axis=1)
     return ChainMotion(rot, org, w, wd, v, a, tool)
 
 

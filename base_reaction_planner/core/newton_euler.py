@@ -27,45 +27,41 @@ class Dynamics:
     joint_efforts: np.ndarray  # (N, m) τ [N m] or [N]
 
 
-def _body_terms(chain: SerialChain, mo: ChainMotion) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per body: COM position c_i, net force F_i = m(a_c − g), moment N_i about the COM."""
-    n, m = mo.origins.shape[0], chain.dof
-    centres = np.empty((n, m, 3))
-    forces = np.empty((n, m, 3))
-    moments = np.empty((n, m, 3))
-    for i, link in enumerate(chain.links):
-        rot = mo.rotations[:, i + 1]
-        w, wd = mo.omega[:, i + 1], mo.omega_dot[:, i + 1]
-        s = rot @ link.com
-        centres[:, i] = mo.origins[:, i + 1] + s
-        acc = mo.acceleration[:, i + 1] + cross(wd, s) + cross(w, cross(w, s))
-        forces[:, i] = link.mass * (acc - chain.gravity)
-        inertia = rot @ link.inertia @ np.swapaxes(rot, 1, 2)
-        moments[:, i] = matvec(inertia, wd) + cross(w, matvec(inertia, w))
-    return centres, forces, moments
+def _body_terms(chain: SerialChain, mo: ChainMotion):
+    """Per body i (frame i): COM c_i, its velocity, F_i = m(a_c − g), moment N_i about the COM, I_i ω_i."""
+    rot = mo.rotations[:, 1:]
+    w, wd = mo.omega[:, 1:], mo.omega_dot[:, 1:]
+    s = matvec(rot, chain.centres_of_mass[None])
+    centres = mo.origins[:, 1:] + s
+    velocity = mo.velocity[:, 1:] + cross(w, s)
+    acc = mo.acceleration[:, 1:] + cross(wd, s) + cross(w, cross(w, s))
+    forces = chain.masses[None, :, None] * (acc - chain.gravity)
+    inertia = rot @ chain.inertias[None] @ np.swapaxes(rot, -1, -2)
+    spin = matvec(inertia, w)
+    moments = matvec(inertia, wd) + cross(w, spin)
+    return centres, velocity, forces, moments, spin
+
+
+def _suffix_sum(x: np.ndarray) -> np.ndarray:
+    """Σ_{k ≥ i} x_k along axis 1: what body i and those outboard of it carry."""
+    return np.cumsum(x[:, ::-1], axis=1)[:, ::-1]
 
 
 def inverse_dynamics(chain: SerialChain, q, qd, qdd) -> Dynamics:
     """Base reaction (F₀, N₀) and joint efforts for states (q, q̇, q̈).
 
+    Backward recursion f_i = F_i + f_{i+1}, n_i = c_i × F_i + N_i + n_{i+1}
+    (moments about the base origin), written as suffix sums over the bodies.
     Shapes ``(m,)`` or ``(N, m)``; the result always has a leading N axis.
     """
     mo = chain_motion(chain, q, qd, qdd)
-    centres, forces, moments = _body_terms(chain, mo)
-    n, m = forces.shape[:2]
-    f = np.zeros((n, 3))
-    n_o = np.zeros((n, 3))
-    efforts = np.empty((n, m))
+    centres, _, forces, moments, _ = _body_terms(chain, mo)
+    f = _suffix_sum(forces)
+    n_o = _suffix_sum(cross(centres, forces) + moments)
     axes = mo.axes
-    for i in range(m - 1, -1, -1):
-        f = f + forces[:, i]
-        n_o = n_o + cross(centres[:, i], forces[:, i]) + moments[:, i]
-        if chain.links[i].joint_type == "revolute":
-            about_joint = n_o - cross(mo.origins[:, i], f)
-            efforts[:, i] = np.einsum("ni,ni->n", axes[:, i], about_joint)
-        else:
-            efforts[:, i] = np.einsum("ni,ni->n", axes[:, i], f)
-    return Dynamics(base_force=-f, base_moment=-n_o, joint_efforts=efforts)
+    about_joint = n_o - cross(mo.origins[:, :-1], f)
+    efforts = np.where(chain.is_revolute[None], np.sum(axes * about_joint, axis=2), np.sum(axes * f, axis=2))
+    return Dynamics(base_force=-f[:, 0], base_moment=-n_o[:, 0], joint_efforts=efforts)
 
 
 def base_wrench(chain: SerialChain, q, qd, qdd) -> tuple[np.ndarray, np.ndarray]:
@@ -81,16 +77,6 @@ def momentum(chain: SerialChain, q, qd) -> tuple[np.ndarray, np.ndarray]:
     (zero gravity).
     """
     mo = chain_motion(chain, q, qd)
-    n = mo.origins.shape[0]
-    p = np.zeros((n, 3))
-    ang = np.zeros((n, 3))
-    for i, link in enumerate(chain.links):
-        rot = mo.rotations[:, i + 1]
-        w = mo.omega[:, i + 1]
-        s = rot @ link.com
-        c = mo.origins[:, i + 1] + s
-        vc = mo.velocity[:, i + 1] + cross(w, s)
-        inertia = rot @ link.inertia @ np.swapaxes(rot, 1, 2)
-        p += link.mass * vc
-        ang += link.mass * cross(c, vc) + matvec(inertia, w)
-    return p, ang
+    centres, velocity, _, _, spin = _body_terms(chain, mo)
+    linear = chain.masses[None, :, None] * velocity
+    return linear.sum(axis=1), (cross(centres, linear) + spin).sum(axis=1)

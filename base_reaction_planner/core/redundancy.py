@@ -16,10 +16,15 @@ import numpy as np
 
 from .chain import SerialChain
 from .errors import GoalUnreachable, InvalidRequest, SingularPath
-from .kinematics import jacobian_of_motion, chain_motion
+from .kinematics import chain_motion, jacobian_of_motion
 
 TASK_DIM = 3
 """n: the task is the end-effector position."""
+
+
+def matvec_batch(mats: np.ndarray, vecs: np.ndarray) -> np.ndarray:
+    """(N, a, b) @ (N, b) → (N, a)."""
+    return (mats @ vecs[:, :, None])[:, :, 0]
 
 
 @dataclass(frozen=True)
@@ -71,36 +76,49 @@ class Resolver:
                 f"{self.max_condition:.3g}) at q = {np.array2string(q[k], precision=5)}"
             )
 
-    def solve_positions(self, t, targets, qr, qn_guess) -> np.ndarray:
-        """q (N, m) with g(q) = targets, q_r given, by Newton on eq. (18) from ``qn_guess``.
-
-        All N samples are iterated together (batch Newton).
-        """
+    def _solve(self, t, targets, qr, qn_guess) -> tuple[np.ndarray, np.ndarray]:
+        """(q, J at q): batch Newton on eq. (18), then the singularity check at the solution."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         q = np.empty((targets.shape[0], self.chain.dof))
         q[:, red] = np.asarray(qr, dtype=float).reshape(-1, len(red))
         q[:, non] = np.asarray(qn_guess, dtype=float).reshape(-1, len(non))
-        for _ in range(self.max_iterations):
+        for _ in range(self.max_iterations + 1):
             mo = chain_motion(self.chain, q)
             residual = targets - mo.ee_position
             err = np.linalg.norm(residual, axis=1)
+            jac = jacobian_of_motion(self.chain, mo)
             if np.all(err <= self.tolerance):
-                return q
-            jn = jacobian_of_motion(self.chain, mo)[:, :, non]
-            self._check_condition(jn, t, q)
-            q[:, non] += np.linalg.solve(jn, residual[:, :, None])[:, :, 0]
-        mo = chain_motion(self.chain, q)
-        err = np.linalg.norm(targets - mo.ee_position, axis=1)
-        if np.all(err <= self.tolerance):
-            return q
+                self._check_condition(jac[:, :, non], t, q)
+                return q, jac
+            try:
+                q[:, non] += np.linalg.solve(jac[:, :, non], residual[:, :, None])[:, :, 0]
+            except np.linalg.LinAlgError:
+                self._check_condition(jac[:, :, non], t, q)
+                raise
+        self._check_condition(jac[:, :, non], t, q)
         k = int(np.argmax(err))
         raise GoalUnreachable(
             f"no joint configuration puts the end effector at {np.array2string(targets[k], precision=4)} m "
             f"(t = {t[k]:.4g} s): inverse kinematics left {err[k]:.3g} m after {self.max_iterations} iterations; "
             "the straight line probably leaves the workspace"
         )
+
+    def solve_positions(self, t, targets, qr, qn_guess) -> np.ndarray:
+        """q (N, m) with g(q) = targets, q_r given, by Newton on eq. (18) from ``qn_guess``.
+
+        All N samples are iterated together (batch Newton). Raises
+        :class:`SingularPath` where cond(J_n) exceeds ``max_condition`` and
+        :class:`GoalUnreachable` where Newton does not converge.
+        """
+        return self._solve(t, targets, qr, qn_guess)[0]
+
+    def complete(self, t, r, v, vdot, qr, qdr, qddr, qn_guess) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇, q̈) on the path from the redundant joints' motion: IK, eq. (19), eq. (20)."""
+        q, jac = self._solve(t, r, qr, qn_guess)
+        qd = self._velocities(jac, v, qdr)
+        return q, qd, self.accelerations(q, qd, vdot, qddr)
 
     def track(self, t, targets, qr, q_start) -> np.ndarray:
         """q along a sampled path, sample by sample from ``q_start`` (continuation).
@@ -114,29 +132,36 @@ class Resolver:
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         out = np.empty((targets.shape[0], self.chain.dof))
         prev = np.asarray(q_start, dtype=float).copy()
+        mo = chain_motion(self.chain, prev)
+        jac = jacobian_of_motion(self.chain, mo)[0]
         for k in range(targets.shape[0]):
-            mo = chain_motion(self.chain, prev)
-            jac = jacobian_of_motion(self.chain, mo)[0]
             jn = jac[:, non]
-            self._check_condition(jn[None], t[k : k + 1], prev[None])
             dqr = qr[k] - prev[red]
             dr = targets[k] - mo.ee_position[0]
-            guess = prev[non] + np.linalg.solve(jn, dr - jac[:, red] @ dqr)
-            prev = self.solve_positions(t[k : k + 1], targets[k], qr[k], guess)[0]
+            try:
+                guess = prev[non] + np.linalg.solve(jn, dr - jac[:, red] @ dqr)
+            except np.linalg.LinAlgError:
+                self._check_condition(jn[None], t[k : k + 1], prev[None])
+                raise
+            q, jacs = self._solve(t[k : k + 1], targets[k], qr[k], guess)
+            prev, jac = q[0], jacs[0]
+            mo = chain_motion(self.chain, prev)
             out[k] = prev
         return out
 
-    def velocities(self, q, v, qdr) -> np.ndarray:
-        """q̇ (N, m) from eq. (19): q̇_n = J_n⁻¹ (v − J_r q̇_r)."""
+    def _velocities(self, jac: np.ndarray, v, qdr) -> np.ndarray:
         red, non = list(self.split.redundant), list(self.split.nonredundant)
-        q = np.atleast_2d(q)
-        jac = jacobian_of_motion(self.chain, chain_motion(self.chain, q))
-        qdr = np.asarray(qdr, dtype=float).reshape(q.shape[0], -1)
-        qd = np.empty_like(q)
+        qdr = np.asarray(qdr, dtype=float).reshape(jac.shape[0], -1)
+        qd = np.empty((jac.shape[0], self.chain.dof))
         qd[:, red] = qdr
-        rhs = np.asarray(v, dtype=float).reshape(-1, TASK_DIM) - np.einsum("nij,nj->ni", jac[:, :, red], qdr)
+        rhs = np.asarray(v, dtype=float).reshape(-1, TASK_DIM) - matvec_batch(jac[:, :, red], qdr)
         qd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
         return qd
+
+    def velocities(self, q, v, qdr) -> np.ndarray:
+        """q̇ (N, m) from eq. (19): q̇_n = J_n⁻¹ (v − J_r q̇_r)."""
+        q = np.atleast_2d(q)
+        return self._velocities(jacobian_of_motion(self.chain, chain_motion(self.chain, q)), v, qdr)
 
     def accelerations(self, q, qd, vdot, qddr) -> np.ndarray:
         """q̈ (N, m) from eq. (20) (corrected): q̈_n = J_n⁻¹ (v̇ − J̇ q̇ − J_r q̈_r)."""
@@ -150,7 +175,7 @@ class Resolver:
         rhs = (
             np.asarray(vdot, dtype=float).reshape(-1, TASK_DIM)
             - mo.ee_acceleration
-            - np.einsum("nij,nj->ni", jac[:, :, red], qddr)
+            - matvec_batch(jac[:, :, red], qddr)
         )
         qdd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
         return qdd

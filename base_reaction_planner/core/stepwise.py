@@ -55,6 +55,7 @@ class StepProblem:
         self.dr = jn_inv @ (self.r1 - mo.ee_position[0])  # J_n⁻¹ Δr of eq. (26)
         self.null = -jn_inv @ jac[:, self.red]  # −J_n⁻¹ J_r of eq. (26)
         self.evaluations = 0
+        self._last = None
         self.sqrt_w = np.sqrt([weights.force] * 3 + [weights.moment] * 3)
 
     def end_states(self, coefficients: np.ndarray):
@@ -65,17 +66,27 @@ class StepProblem:
         qddr = c @ self.fdot
         guess = self.q0[self.non] + self.dr + dqr @ self.null.T
         n = c.shape[0]
-        q = self.resolver.solve_positions(np.full(n, self.t1), np.tile(self.r1, (n, 1)), self.q0[self.red] + dqr, guess)
-        qd = self.resolver.velocities(q, np.tile(self.v1, (n, 1)), qdr)
-        qdd = self.resolver.accelerations(q, qd, np.tile(self.a1, (n, 1)), qddr)
-        return q, qd, qdd
+        return self.resolver.complete(np.full(n, self.t1), np.tile(self.r1, (n, 1)), np.tile(self.v1, (n, 1)),
+                                      np.tile(self.a1, (n, 1)), self.q0[self.red] + dqr, qdr, qddr, guess)
 
-    def residuals(self, coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(√Q R, F₀, N₀) at t₁ for a batch of C; ‖√Q R‖² = B."""
-        q, qd, qdd = self.end_states(coefficients)
+    def residuals(self, coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(√Q R, F₀, N₀, q at t₁) for a batch of C; ‖√Q R‖² = B.
+
+        The last batch is remembered, so asking again for a C just evaluated
+        (the optimiser's best point) costs no new evaluation.
+        """
+        c = np.asarray(coefficients, dtype=float)
+        if self._last is not None and c.shape[0] == 1:
+            hits = np.flatnonzero(np.all(self._last[0] == c[0], axis=(1, 2)))
+            if hits.size:
+                k = hits[:1]
+                return tuple(x[k] for x in self._last[1:])
+        q, qd, qdd = self.end_states(c)
         self.evaluations += q.shape[0]
         force, moment = base_wrench(self.chain, q, qd, qdd)
-        return np.hstack([force, moment]) * self.sqrt_w, force, moment
+        out = (np.hstack([force, moment]) * self.sqrt_w, force, moment, q)
+        self._last = (c.copy(),) + out
+        return out
 
 
 def _reexpand(coefficients: np.ndarray, shift: float) -> np.ndarray:
@@ -88,33 +99,60 @@ def _reexpand(coefficients: np.ndarray, shift: float) -> np.ndarray:
     return out
 
 
-def _gauss_newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -> np.ndarray:
-    """Levenberg–Marquardt on √Q R(x) with a forward-difference Jacobian (batched evaluations)."""
-    x = x0.astype(float).copy()
-    res = step.residuals(build(x[None]))[0][0]
-    cost = res @ res
-    lam = 1e-6
+def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -> np.ndarray:
+    """Minimise B = ‖ρ(x)‖², ρ = √Q R at the step end, by Newton's method.
+
+    Each iteration evaluates the point and its central differences in one
+    batch (1 + 2p states for p free coefficients), giving J = ∂ρ/∂x and the
+    diagonal second derivatives ρ''; the Hessian is JᵀJ + diag(Σ ρ ρ''),
+    exact for p = 1 (the ``local`` default), Gauss–Newton's JᵀJ when that is
+    not positive definite. A step that does not lower B is halved back
+    towards the best point.
+    """
+    x = np.asarray(x0, dtype=float).copy()
+    best_x, best_cost, predicted = x.copy(), np.inf, np.inf
+    p = x.size
     for _ in range(max_iterations):
-        h = 1e-7 * np.maximum(1.0, np.abs(x))
-        trial = x[None] + np.diag(h)
-        jac = ((step.residuals(build(trial))[0] - res) / h[:, None]).T
-        grad = jac.T @ res
-        jtj = jac.T @ jac
-        improved = False
-        for _ in range(8):
-            dx = -np.linalg.solve(jtj + lam * np.diag(np.diag(jtj) + 1e-12), grad)
-            new_res = step.residuals(build((x + dx)[None]))[0][0]
-            new_cost = new_res @ new_res
-            if new_cost <= cost:
-                x, res, converged = x + dx, new_res, cost - new_cost <= 1e-15 * max(cost, 1e-300)
-                cost = new_cost
-                lam = max(lam / 10.0, 1e-12)
-                improved = True
+        h = 1e-4 * np.maximum(1.0, np.abs(x))
+        batch = np.vstack([x, x + np.diag(h), x - np.diag(h)])
+        res = step.residuals(build(batch))[0]
+        cost = float(res[0] @ res[0])
+        if cost >= best_cost:
+            if predicted <= 1e-10 * best_cost:  # no real decrease was left: rounding
                 break
-            lam *= 10.0
-        if not improved or converged or np.all(np.abs(dx) <= 1e-12 * np.maximum(1.0, np.abs(x))):
+            x = best_x + 0.5 * (x - best_x)
+            predicted /= 4.0
+            continue
+        best_x, best_cost = x.copy(), cost
+        plus, minus = res[1 : 1 + p], res[1 + p :]
+        jac = ((plus - minus) / (2.0 * h[:, None])).T
+        curvature = ((plus - 2.0 * res[0] + minus) / (h[:, None] ** 2)) @ res[0]
+        hessian = jac.T @ jac + np.diag(curvature)
+        grad = jac.T @ res[0]
+        try:
+            np.linalg.cholesky(hessian)
+        except np.linalg.LinAlgError:
+            hessian = jac.T @ jac + 1e-12 * np.eye(p)
+        dx = -np.linalg.solve(hessian, grad)
+        predicted = -float(grad @ dx)  # B(x) − B(x + dx) for the quadratic model
+        if predicted <= 1e-13 * cost:
             break
-    return x
+        x = x + dx
+    return best_x
+
+
+def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options) -> np.ndarray:
+    """The free coefficients that minimise B at the step end, by ``solver`` ("newton" or "hooke_jeeves")."""
+    if x0.size == 0:
+        return x0
+    if solver == "newton":
+        return newton(step, build, x0)
+
+    def objective(x):
+        res = step.residuals(build(x[None]))[0][0]
+        return float(res @ res)
+
+    return hooke_jeeves(objective, x0, options.initial_step, options.tolerance, options.max_evaluations).x
 
 
 def _sample(problem: PlanningProblem, path: StraightLinePath, resolver: Resolver, segments: list[Segment],
@@ -125,11 +163,11 @@ def _sample(problem: PlanningProblem, path: StraightLinePath, resolver: Resolver
     r, v, a = path.evaluate(t)
     non = list(resolver.split.nonredundant)
     guess = np.column_stack([np.interp(t, knot_t, knot_q[:, j]) for j in non])
-    q = resolver.solve_positions(t, r, qr, guess)
-    if np.max(np.abs(q[:, non] - guess)) > 0.1:
+    q, qd, qdd = resolver.complete(t, r, v, a, qr, qdr, qddr, guess)
+    if np.max(np.abs(q[:, non] - guess)) > 0.1:  # Newton left the branch of the knots: continue from q₀
         q = resolver.track(t, r, qr, problem.start_positions)
-    qd = resolver.velocities(q, v, qdr)
-    qdd = resolver.accelerations(q, qd, a, qddr)
+        qd = resolver.velocities(q, v, qdr)
+        qdd = resolver.accelerations(q, qd, a, qddr)
     return t, q, qd, qdd
 
 
@@ -188,21 +226,11 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
 
             def build(x):
                 return np.asarray(x).reshape(-1, r_count, degree + 1)
-        if free0.size == 0:
-            x = free0
-        elif method == "report" or settings.step_solver == "hooke_jeeves":
-            hj = settings.hooke_jeeves
-
-            def objective(x):
-                res = step.residuals(build(x[None]))[0][0]
-                return float(res @ res)
-
-            x = hooke_jeeves(objective, free0, hj.initial_step, hj.tolerance, hj.max_evaluations).x
-        else:
-            x = _gauss_newton(step, build, free0)
+        solver = "hooke_jeeves" if method == "report" else settings.step_solver
+        x = minimise_step(step, build, free0, solver, settings.hooke_jeeves)
         c = build(np.asarray(x)[None])[0]
-        _, force, moment = step.residuals(c[None])
-        q1 = step.end_states(c[None])[0][0]
+        _, force, moment, q_end = step.residuals(c[None])
+        q1 = q_end[0]
         segments.append(Segment(t0, t1, q[red].copy(), c))
         step_t.append(t1)
         step_f.append(force[0])
