@@ -1,0 +1,306 @@
+"""``base-reaction-plan``: plan the report's example from the command line.
+
+Reads a ROS 2 params file (the node's, ``config/nasa_4dof.yaml`` by default),
+plans the point-to-point motion for the chosen methods and cost cases, and
+writes to ``--out``:
+
+* ``<method>_<cost>.json`` and ``<method>_<cost>.csv`` per run (see
+  :mod:`base_reaction_planner.export` for the formats),
+* the PNGs of the report's Figures 4–9 (see :mod:`base_reaction_planner.figures`),
+
+then prints one summary row per (method, cost) run on stdout.
+
+Exit status: 0 on success, 2 for a usage or configuration error (bad flag,
+bad number, unknown name, unreadable config, unwritable ``--out``), 1 when
+planning fails or on an unexpected error. Errors are one line on stderr,
+``base-reaction-plan: error: ...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .core.errors import PlanningError
+
+PROG = "base-reaction-plan"
+PACKAGE = "base_reaction_planner"
+CONFIG_NAME = "nasa_4dof.yaml"
+
+
+class UsageError(Exception):
+    """A bad command line, config file or output folder (exit 2)."""
+
+
+_NEGATIVE_NUMBER = re.compile(r"^-(?:(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
+
+
+class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # argparse takes "-1e-3" or "-inf" for an option; let every float literal be a value
+        # (no option of ours looks like a number).
+        if hasattr(self, "_negative_number_matcher"):
+            self._negative_number_matcher = _NEGATIVE_NUMBER
+
+    def error(self, message):  # one line, no usage dump, no SystemExit
+        raise UsageError(message)
+
+
+def default_config_path() -> Path | None:
+    """The installed share config (ament index), else the one next to the package source, else None."""
+    candidates = []
+    try:
+        from ament_index_python.packages import get_package_share_directory  # noqa: PLC0415
+
+        candidates.append(Path(get_package_share_directory(PACKAGE)) / "config" / CONFIG_NAME)
+    except Exception:  # noqa: BLE001 - not installed, no AMENT_PREFIX_PATH, no ament at all
+        pass
+    here = Path(__file__).resolve().parent
+    candidates.append(here.parent / "config" / CONFIG_NAME)  # source tree / symlink install
+    candidates.append(Path(sys.prefix) / "share" / PACKAGE / "config" / CONFIG_NAME)  # pip data_files
+    for path in candidates:
+        if path.is_file():
+            return path
+    return None
+
+
+def _names(values, known, what: str) -> list[str]:
+    """Names from repeatable / comma-separated flags, deduplicated, checked against ``known``."""
+    out = []
+    for value in values:
+        for name in value.split(","):
+            name = name.strip()
+            if not name:
+                continue
+            if name == "all":
+                out.extend(known)
+                continue
+            if name not in known:
+                raise UsageError(f"unknown {what} {name!r}; known {what}s: {', '.join(known)}")
+            out.append(name)
+    if not out:
+        raise UsageError(f"no {what} given; known {what}s: {', '.join(known)}")
+    return list(dict.fromkeys(out))
+
+
+def build_parser(methods, costs) -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog=PROG,
+        description="Plan point-to-point motions of a redundant arm on a free-floating base that minimise the "
+                    "base reaction (CMU-RI-TR-88-17), and write CSV, JSON and the report's Figures 4-9.",
+    )
+    parser.add_argument("--config", type=Path, default=None,
+                        help="ROS 2 params file (default: the package's config/nasa_4dof.yaml)")
+    parser.add_argument("--method", action="append", default=None, metavar="NAME",
+                        help=f"planning method, repeatable or comma list (default: all: {', '.join(methods)})")
+    parser.add_argument("--cost", action="append", default=None, metavar="CASE",
+                        help=f"cost case, repeatable or comma list (default: all: {', '.join(costs)})")
+    parser.add_argument("--time-step", type=float, default=None, metavar="S",
+                        help="optimisation step of the per-step methods [s] (default: config time_step)")
+    parser.add_argument("--duration", type=float, default=None, metavar="S", help="motion time T [s]")
+    parser.add_argument("--max-acceleration", type=float, default=None, metavar="A",
+                        help="end-effector |a|max [m/s^2]")
+    parser.add_argument("--goal", type=float, nargs=3, default=None, metavar=("X", "Y", "Z"),
+                        help="end-effector goal in the base frame [m]")
+    parser.add_argument("--start-positions", type=float, nargs="+", default=None, metavar="Q",
+                        help="start configuration, one value per joint [rad | m]")
+    parser.add_argument("--out", type=Path, default=Path("out"), metavar="DIR",
+                        help="output folder (default: out/)")
+    parser.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
+    return parser
+
+
+def _override(config, params: dict, name: str, flag: str, value) -> None:
+    """Put a command-line value into ``params`` through the parameter table's own checks."""
+    if value is None:
+        return
+    try:
+        params[name] = config.check_value(name, value)
+    except config.ConfigError as exc:
+        raise UsageError(f"{flag}: {exc}") from None
+
+
+def _check_out_dir(path: Path) -> Path:
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".write-test-"):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise UsageError(f"cannot write to output folder {str(path)!r}: {reason}") from None
+    return path
+
+
+def _fmt(value: float, spec: str = ".3g") -> str:
+    return "-" if value is None or not math.isfinite(value) else format(value, spec)
+
+
+INTEGRAL_UNITS = {"force": "N^2 s", "moment": "N^2 m^2 s", "combined": "s"}
+
+COLUMNS = (
+    ("method", "<"), ("cost", "<"),
+    ("peak|F0|[N]", ">"), ("rms|F0|[N]", ">"), ("peak|N0|[Nm]", ">"), ("rms|N0|[Nm]", ">"),
+    ("int B dt", ">"), ("impulses", ">"), ("max|dP|[Ns]", ">"), ("max|dL|[Nms]", ">"),
+    ("|qd(T)|[rad/s]", ">"), ("ee err[m]", ">"), ("plan[s]", ">"), ("executable", "<"),
+)
+
+
+def summary_row(plan) -> list[str]:
+    s = plan.summary
+    return [
+        plan.method, plan.cost,
+        _fmt(s.peak_force, ".4g"), _fmt(s.rms_force, ".4g"), _fmt(s.peak_moment, ".4g"), _fmt(s.rms_moment, ".4g"),
+        f"{_fmt(s.cost_integral, '.5g')} {INTEGRAL_UNITS.get(plan.cost, '')}".strip(),
+        str(s.impulse_count), _fmt(s.max_impulse_force), _fmt(s.max_impulse_moment),
+        _fmt(s.end_speed, ".2e"), _fmt(s.max_tracking_error, ".1e"), _fmt(s.planning_time, ".2f"),
+        "yes" if plan.executable else "no",
+    ]
+
+
+def format_table(plans) -> str:
+    """The summary table: a header line, a rule, one line per plan."""
+    rows = [summary_row(p) for p in plans]
+    widths = [max(len(name), *(len(r[i]) for r in rows)) if rows else len(name)
+              for i, (name, _) in enumerate(COLUMNS)]
+
+    def line(cells):
+        return "  ".join(format(c, f"{align}{w}") for c, (_, align), w in zip(cells, COLUMNS, widths)).rstrip()
+
+    out = [line([name for name, _ in COLUMNS]), "  ".join("-" * w for w in widths)]
+    out += [line(r) for r in rows]
+    out += [
+        "",
+        "int B dt: the run's own cost case; Case 3 uses each method's own w1, w2 (eq. 39): compare it within a method.",
+        "impulses: joint-velocity jumps (each an impulse on the base); |qd(T)|: max joint speed of the last sample.",
+    ]
+    return "\n".join(out)
+
+
+def run(argv) -> int:
+    from .core import config, cost as cost_module, planner, problem as problem_module  # noqa: PLC0415
+
+    methods_known = tuple(planner.METHODS)
+    costs_known = tuple(cost_module.COST_CASES)
+    args = build_parser(methods_known, costs_known).parse_args(argv)
+    methods = _names(args.method or list(methods_known), methods_known, "method")
+    costs = _names(args.cost or list(costs_known), costs_known, "cost")
+
+    config_path = args.config or default_config_path()
+    if config_path is None:
+        raise UsageError(f"no default config found ({CONFIG_NAME} not installed nor next to the package); "
+                         "pass --config FILE")
+    try:
+        params = config.read_params_file(config_path)
+    except config.ConfigError as exc:
+        raise UsageError(str(exc)) from None
+
+    _override(config, params, "duration", "--duration", args.duration)
+    _override(config, params, "max_acceleration", "--max-acceleration", args.max_acceleration)
+    _override(config, params, "time_step", "--time-step", args.time_step)
+    _override(config, params, "goal", "--goal", args.goal)
+    _override(config, params, "start_positions", "--start-positions", args.start_positions)
+    try:
+        chain = config.build_chain(params)
+        settings = config.build_settings(params)
+    except (config.ConfigError, PlanningError) as exc:
+        raise UsageError(f"config {config_path}: {exc}") from None
+    start = params["start_positions"]
+    if len(start) != chain.dof:
+        source = "--start-positions" if args.start_positions is not None else f"config {config_path}: start_positions"
+        raise UsageError(f"{source} needs {chain.dof} values ({', '.join(chain.joint_names)}), got {len(start)}")
+    if len(params["goal"]) != 3:
+        raise UsageError(f"config {config_path}: goal needs 3 values [m], got {len(params['goal'])}")
+    out_dir = _check_out_dir(args.out)
+
+    def progress(text: str) -> None:
+        if not args.quiet and sys.stderr.isatty():
+            print(f"{PROG}: {text}", file=sys.stderr, flush=True)
+
+    # Method-independent problems (bad start, goal, timing) fail here once, not once per method.
+    problem = problem_module.PlanningProblem(
+        chain, start, params["goal"], params["duration"], params["max_acceleration"],
+        tuple(params["robot.redundant_joints"]), settings)
+    problem.path()
+
+    from .export import write_csv, write_json  # noqa: PLC0415
+
+    started = time.perf_counter()
+    results: dict[str, dict] = {}
+    failures = []
+    written = []
+    for method in methods:
+        progress(f"planning {method} ({', '.join(costs)}) ...")
+        try:
+            if "combined" in costs:
+                plans = planner.plan_cases(problem, method, tuple(costs))
+            else:
+                plans = {c: planner.plan(problem, method, c) for c in costs}
+        except PlanningError as exc:
+            failures.append((method, exc.code, _one_line(exc)))
+            continue
+        results[method] = plans
+        for case, plan in plans.items():
+            stem = out_dir / f"{method}_{case}"
+            written += [write_csv(plan, stem.with_suffix(".csv")), write_json(plan, stem.with_suffix(".json"))]
+    if results and not args.no_plots:
+        progress("drawing figures ...")
+        from .figures import write_figures  # noqa: PLC0415
+
+        written += write_figures(results, out_dir)
+    if results:
+        print(format_table([plan for plans in results.values() for plan in plans.values()]))
+        print(f"\nwrote {len(written)} files to {out_dir} in {time.perf_counter() - started:.1f} s")
+    if failures:
+        codes = {code for _, code, _ in failures}
+        if not results and len(failures) > 1 and len(codes) == 1:  # the same problem for every method: say it once
+            method, code, message = failures[0]
+            names = ", ".join(m for m, _, _ in failures)
+            print(f"{PROG}: error: planning failed ({code}) for every method ({names}); {method}: {message}",
+                  file=sys.stderr)
+        else:
+            for method, code, message in failures:
+                print(f"{PROG}: error: method {method!r} failed ({code}): {message}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv=None) -> int:
+    """Console entry point; returns the exit status (never raises, never prints a traceback)."""
+    try:
+        return run(sys.argv[1:] if argv is None else list(argv))
+    except UsageError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    except SystemExit as exc:  # --help / --version from argparse
+        return exc.code if isinstance(exc.code, int) else 0
+    except KeyboardInterrupt:
+        print(f"{PROG}: error: interrupted", file=sys.stderr)
+        return 130
+    except PlanningError as exc:  # a request the core rejects before any method runs
+        print(f"{PROG}: error: planning failed ({exc.code}): {_one_line(exc)}", file=sys.stderr)
+        return 1
+    except ValueError as exc:
+        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"{PROG}: error: {exc.strerror or _one_line(exc)}{where}", file=sys.stderr)
+        return 1
+    except Exception as exc:  # noqa: BLE001 - the promise is one line, never a traceback
+        print(f"{PROG}: error: unexpected {type(exc).__name__}: {_one_line(exc)}", file=sys.stderr)
+        return 1
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+if __name__ == "__main__":
+    sys.exit(main())

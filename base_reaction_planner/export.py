@@ -1,0 +1,151 @@
+"""Write a :class:`~base_reaction_planner.core.plan.Plan` to JSON or CSV.
+
+JSON (:func:`plan_to_dict`, :func:`write_json`): one object ::
+
+    {"joint_names": [...], "base_frame": "base_link",
+     "points": [{"t", "positions", "velocities", "accelerations"}, ...],
+     "base_wrench": [{"t", "force": [x, y, z], "torque": [x, y, z]}, ...],
+     "start_positions", "goal", "duration", "max_acceleration",
+     "method", "cost", "summary": {...},
+     "executable", "notes", "weights": {"force", "moment"},
+     "jumps": [{"t", "velocity_before", "velocity_after", "impulse_force", "impulse_moment"}, ...]}
+
+All values are plain floats, ints, strings, bools or lists of them; a
+non-finite number (which a valid plan never contains) is written as
+``null`` so that the file stays strict JSON. SI units, base frame: force [N],
+torque = base moment N0 about the base origin [N m], impulses [N s] and
+[N m s], positions [rad | m].
+
+CSV (:func:`write_csv`): one header row, then one row per output sample.
+Columns, in this order (``<j>`` = each joint name, base outwards; units in
+brackets, [rad] for revolute and [m] for prismatic joints)::
+
+    t[s],
+    q_<j>[rad], ...,  qd_<j>[rad/s], ...,  qdd_<j>[rad/s^2], ...,
+    ee_x[m], ee_y[m], ee_z[m]              g(q): the end effector reached
+    target_x[m], target_y[m], target_z[m]  r(t): the commanded straight line
+    F0_x[N], F0_y[N], F0_z[N]              base force (arm on base)
+    N0_x[N m], N0_y[N m], N0_z[N m]        base moment about the base origin
+    |F0|[N], |N0|[N m]
+
+Numbers are written with ``repr`` (shortest round-trip form), so reading
+them back with ``float`` gives the plan's values exactly.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["plan_to_dict", "write_json", "write_csv", "csv_header"]
+
+
+def _plain(value):
+    """``value`` as JSON-ready Python: numpy → float/int/list, non-finite → None."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return [_plain(v) for v in value.tolist()]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        value = float(value)
+        return value if math.isfinite(value) else None
+    return value
+
+
+def _vec(row) -> list[float]:
+    return _plain(np.asarray(row, dtype=float))
+
+
+def plan_to_dict(plan) -> dict:
+    """The plan as a JSON-serialisable dict (shape in the module docstring)."""
+    problem = plan.problem
+    t = np.asarray(plan.time, dtype=float)
+    points = [
+        {"t": _plain(t[k]), "positions": _vec(plan.positions[k]), "velocities": _vec(plan.velocities[k]),
+         "accelerations": _vec(plan.accelerations[k])}
+        for k in range(t.size)
+    ]
+    wrench = [
+        {"t": _plain(t[k]), "force": _vec(plan.base_force[k]), "torque": _vec(plan.base_moment[k])}
+        for k in range(t.size)
+    ]
+    jumps = [
+        {"t": _plain(j.time), "velocity_before": _vec(j.velocity_before), "velocity_after": _vec(j.velocity_after),
+         "impulse_force": _vec(j.impulse_force), "impulse_moment": _vec(j.impulse_moment)}
+        for j in plan.jumps
+    ]
+    return {
+        "joint_names": [str(n) for n in plan.joint_names],
+        "base_frame": str(plan.base_frame),
+        "points": points,
+        "base_wrench": wrench,
+        "start_positions": _vec(problem.start_positions),
+        "goal": _vec(problem.goal),
+        "duration": _plain(problem.duration),
+        "max_acceleration": _plain(problem.max_acceleration),
+        "method": str(plan.method),
+        "cost": str(plan.cost),
+        "summary": _plain(plan.summary.as_dict()),
+        "executable": bool(plan.executable),
+        "notes": [str(n) for n in plan.notes],
+        "weights": {"force": _plain(plan.weights.force), "moment": _plain(plan.weights.moment)},
+        "jumps": jumps,
+    }
+
+
+def write_json(plan, path) -> Path:
+    """Write :func:`plan_to_dict` of ``plan`` to ``path`` (strict JSON, no NaN); returns the path."""
+    path = Path(path)
+    text = json.dumps(plan_to_dict(plan), indent=1, allow_nan=False)
+    path.write_text(text + "\n")
+    return path
+
+
+def _joint_units(plan) -> list[str]:
+    revolute = plan.problem.chain.is_revolute
+    return ["rad" if r else "m" for r in revolute]
+
+
+def csv_header(plan) -> list[str]:
+    """The CSV column names, units in brackets (see the module docstring)."""
+    names, units = plan.joint_names, _joint_units(plan)
+    header = ["t[s]"]
+    header += [f"q_{n}[{u}]" for n, u in zip(names, units)]
+    header += [f"qd_{n}[{u}/s]" for n, u in zip(names, units)]
+    header += [f"qdd_{n}[{u}/s^2]" for n, u in zip(names, units)]
+    header += [f"ee_{a}[m]" for a in "xyz"]
+    header += [f"target_{a}[m]" for a in "xyz"]
+    header += [f"F0_{a}[N]" for a in "xyz"]
+    header += [f"N0_{a}[N m]" for a in "xyz"]
+    header += ["|F0|[N]", "|N0|[N m]"]
+    return header
+
+
+def write_csv(plan, path) -> Path:
+    """Write one row per output sample (columns in the module docstring); returns the path."""
+    path = Path(path)
+    force = np.asarray(plan.base_force, dtype=float)
+    moment = np.asarray(plan.base_moment, dtype=float)
+    table = np.column_stack([
+        np.asarray(plan.time, dtype=float),
+        plan.positions, plan.velocities, plan.accelerations,
+        plan.ee_position, plan.ee_target,
+        force, moment,
+        np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1),
+    ])
+    with path.open("w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(csv_header(plan))
+        for row in table:
+            writer.writerow([repr(float(x)) for x in row])
+    return path
