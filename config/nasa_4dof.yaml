@@ -52,6 +52,7 @@ base_reaction_planner:
     max_condition: 1.0e8
     local_brake_time: 0.5                        # [s]
     step_solver: newton                          # newton | hooke_jeeves (local method)
+    report_step_solver: hooke_jeeves             # hooke_jeeves (as the report) | newton
     hooke_jeeves:
       initial_step: 0.1
       tolerance: 1.0e-7

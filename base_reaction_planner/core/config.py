@@ -17,7 +17,7 @@ from .chain import PRISMATIC, REVOLUTE, Link, SerialChain
 from .cost import COST_CASES
 from .cycloid import ROOTS
 from .dh import xyz_rpy_transform
-from .problem import HookeJeevesOptions, PlannerSettings
+from .problem import STEP_SOLVERS, HookeJeevesOptions, PlannerSettings
 
 NODE_NAME = "base_reaction_planner"
 METHOD_NAMES = ("global", "local", "report", "fixed", "pinv")
@@ -75,8 +75,9 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("ik_tolerance", 1e-10, "float", "end-effector tracking tolerance [m]", low=1e-14, high=1e-3),
     ParameterSpec("max_condition", 1e8, "float", "cond(J_n) above this is a singular path", low=10.0, high=1e16),
     ParameterSpec("local_brake_time", 0.5, "float", "local method: terminal braking phase [s]", low=0.0, high=1e4),
-    ParameterSpec("step_solver", "newton", "str", "local method's per-step optimiser",
-                  choices=("newton", "hooke_jeeves")),
+    ParameterSpec("step_solver", "newton", "str", "local method's per-step optimiser", choices=STEP_SOLVERS),
+    ParameterSpec("report_step_solver", "hooke_jeeves", "str", "report method's per-step optimiser (the report: "
+                  "hooke_jeeves)", choices=STEP_SOLVERS),
     ParameterSpec("hooke_jeeves.initial_step", 0.1, "float", "Hooke-Jeeves initial step", low=1e-9, high=1e3),
     ParameterSpec("hooke_jeeves.tolerance", 1e-7, "float", "Hooke-Jeeves final step", low=1e-15, high=1.0),
     ParameterSpec("hooke_jeeves.max_evaluations", 2000, "int", "Hooke-Jeeves evaluations per step", low=10,
@@ -234,6 +235,7 @@ def build_settings(params: dict, time_step: float | None = None) -> PlannerSetti
         max_condition=params["max_condition"],
         local_brake_time=params["local_brake_time"],
         step_solver=params["step_solver"],
+        report_step_solver=params["report_step_solver"],
         hooke_jeeves=HookeJeevesOptions(params["hooke_jeeves.initial_step"], params["hooke_jeeves.tolerance"],
                                         params["hooke_jeeves.max_evaluations"]),
         global_intervals=params["global_intervals"],

@@ -40,8 +40,8 @@ class Segment:
 
 
 def sample_segments(segments: list[Segment], t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Evaluate a chain of segments at t; a time on a boundary takes the later segment (right limit)."""
-    starts = np.array([s.start for s in segments])
+    """Evaluate a chain of segments at t; a time on a boundary (to 1e-9 s) takes the later segment (right limit)."""
+    starts = np.array([s.start for s in segments]) - 1e-9
     index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1)
     r = segments[0].position.size
     out = [np.empty((t.size, r)) for _ in range(3)]

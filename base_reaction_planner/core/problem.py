@@ -14,6 +14,9 @@ from .path import StraightLinePath
 from .redundancy import JointSplit, Resolver
 
 
+STEP_SOLVERS = ("newton", "hooke_jeeves")
+
+
 @dataclass(frozen=True)
 class HookeJeevesOptions:
     """Direct search of §6.5: initial step [rad/s per coefficient], stop below ``tolerance``."""
@@ -35,6 +38,7 @@ class PlannerSettings:
     max_condition: float = 1e8  # cond(J_n) above this is a singular path
     local_brake_time: float = 0.5  # `local`: length of the terminal braking phase [s]
     step_solver: str = "newton"  # `local`'s per-step optimiser: "newton" or "hooke_jeeves"
+    report_step_solver: str = "hooke_jeeves"  # `report`'s: Hooke–Jeeves, as the report did, or "newton"
     hooke_jeeves: HookeJeevesOptions = field(default_factory=HookeJeevesOptions)
     global_intervals: int = 8  # `global`: spline intervals of the first level
     global_max_intervals: int = 128  # `global`: refinement stops here at the latest
@@ -58,8 +62,9 @@ class PlannerSettings:
             raise InvalidRequest("global_max_intervals must be >= global_intervals")
         if not np.isfinite(self.global_tolerance) or self.global_tolerance <= 0.0:
             raise InvalidRequest(f"global_tolerance must be a finite number > 0, got {self.global_tolerance}")
-        if self.step_solver not in ("newton", "hooke_jeeves"):
-            raise InvalidRequest(f"step_solver must be 'newton' or 'hooke_jeeves', got {self.step_solver!r}")
+        for name in ("step_solver", "report_step_solver"):
+            if getattr(self, name) not in STEP_SOLVERS:
+                raise InvalidRequest(f"{name} must be 'newton' or 'hooke_jeeves', got {getattr(self, name)!r}")
 
 
 @dataclass(frozen=True)

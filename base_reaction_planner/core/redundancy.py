@@ -102,7 +102,7 @@ class Resolver:
         raise GoalUnreachable(
             f"no joint configuration puts the end effector at {np.array2string(targets[k], precision=4)} m "
             f"(t = {t[k]:.4g} s): inverse kinematics left {err[k]:.3g} m after {self.max_iterations} iterations; "
-            "the straight line probably leaves the workspace"
+            "the goal is out of reach or the straight line runs (too close to) outside the workspace"
         )
 
     def solve_positions(self, t, targets, qr, qn_guess) -> np.ndarray:

@@ -89,6 +89,26 @@ class StepProblem:
         return out
 
 
+class StepCoefficients:
+    """Maps the optimiser's free vector x to C (B, r, k+1): all of C (``report``), or all but
+    c₀ = ``fixed_rate``, the redundant rate at the step start (``local``: velocity continuity)."""
+
+    def __init__(self, redundant: int, degree: int, fixed_rate: np.ndarray | None = None):
+        self.r, self.k = redundant, degree
+        self.fixed_rate = None if fixed_rate is None else np.asarray(fixed_rate, dtype=float).reshape(redundant)
+
+    def __call__(self, x) -> np.ndarray:
+        if self.fixed_rate is None:
+            return np.asarray(x, dtype=float).reshape(-1, self.r, self.k + 1)
+        x = np.asarray(x, dtype=float).reshape(-1, self.r, self.k)
+        c0 = np.broadcast_to(self.fixed_rate[None, :, None], (x.shape[0], self.r, 1))
+        return np.concatenate([c0, x], axis=2)
+
+    def free(self, coefficients: np.ndarray) -> np.ndarray:
+        """The free part of a C (r, k+1), as a start for the optimiser."""
+        return (coefficients if self.fixed_rate is None else coefficients[:, 1:]).ravel()
+
+
 def _reexpand(coefficients: np.ndarray, shift: float) -> np.ndarray:
     """The coefficients of the same polynomial q̇_r in τ' = τ − shift (warm start of the next step)."""
     degree = coefficients.shape[1] - 1
@@ -107,7 +127,9 @@ def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -
     diagonal second derivatives ρ''; the Hessian is JᵀJ + diag(Σ ρ ρ''),
     exact for p = 1 (the ``local`` default), Gauss–Newton's JᵀJ when that is
     not positive definite. A step that does not lower B is halved back
-    towards the best point.
+    towards the best point. Once the model predicts a relative decrease
+    below 1e-7, the next Newton point is within rounding of the minimum and
+    is only checked, not differentiated again.
     """
     x = np.asarray(x0, dtype=float).copy()
     best_x, best_cost, predicted = x.copy(), np.inf, np.inf
@@ -138,6 +160,9 @@ def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -
         if predicted <= 1e-13 * cost:
             break
         x = x + dx
+        if predicted <= 1e-7 * cost:  # quadratic convergence: this step lands within rounding of the minimum
+            res = step.residuals(build(x[None]))[0][0]
+            return x if float(res @ res) <= best_cost else best_x
     return best_x
 
 
@@ -215,18 +240,12 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
             continue
         step = StepProblem(problem, path, resolver, weights, t0, t1, q, degree)
         if continuous:
-            free0 = coeffs[:, 1:].ravel()
-
-            def build(x, qdr0=qdr_prev):
-                x = np.asarray(x).reshape(-1, r_count, degree)
-                c0 = np.broadcast_to(qdr0[None, :, None], (x.shape[0], r_count, 1))
-                return np.concatenate([c0, x], axis=2)
+            build = StepCoefficients(r_count, degree, qdr_prev)
+            free0 = build.free(coeffs)
         else:
-            free0 = _reexpand(coeffs, t0 - segments[-1].start).ravel() if segments else coeffs.ravel()
-
-            def build(x):
-                return np.asarray(x).reshape(-1, r_count, degree + 1)
-        solver = "hooke_jeeves" if method == "report" else settings.step_solver
+            build = StepCoefficients(r_count, degree)
+            free0 = build.free(_reexpand(coeffs, t0 - segments[-1].start) if segments else coeffs)
+        solver = settings.report_step_solver if method == "report" else settings.step_solver
         x = minimise_step(step, build, free0, solver, settings.hooke_jeeves)
         c = build(np.asarray(x)[None])[0]
         _, force, moment, q_end = step.residuals(c[None])
