@@ -67,19 +67,23 @@ def plan_pinv(problem: PlanningProblem, weights: CostWeights, cost: str, combine
     q = np.empty((t.size, problem.chain.dof))
     q[0] = problem.start_positions
 
-    def rate(time_s: float, state: np.ndarray) -> np.ndarray:
-        return pinv_rates(problem, state[None], path.evaluate(time_s)[1])[0][0]
+    substeps = np.arange(PINV_SUBSTEPS * 2 + 1) / (PINV_SUBSTEPS * 2)  # RK4 stage times, in units of an interval
+    stage_v = path.evaluate((t[:-1, None] + np.diff(t)[:, None] * substeps[None, :]).ravel())[1]
+    stage_v = stage_v.reshape(t.size - 1, substeps.size, 3)
+
+    def rate(state: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+        return pinv_rates(problem, state[None], velocity[None])[0][0]
 
     for k in range(t.size - 1):
         h = (t[k + 1] - t[k]) / PINV_SUBSTEPS
-        state, s = q[k].copy(), t[k]
-        for _ in range(PINV_SUBSTEPS):
-            k1 = rate(s, state)
-            k2 = rate(s + h / 2, state + h / 2 * k1)
-            k3 = rate(s + h / 2, state + h / 2 * k2)
-            k4 = rate(s + h, state + h * k3)
+        state = q[k].copy()
+        for j in range(PINV_SUBSTEPS):
+            v0, vm, v1 = stage_v[k, 2 * j], stage_v[k, 2 * j + 1], stage_v[k, 2 * j + 2]
+            k1 = rate(state, v0)
+            k2 = rate(state + h / 2 * k1, vm)
+            k3 = rate(state + h / 2 * k2, vm)
+            k4 = rate(state + h * k3, v1)
             state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            s += h
         q[k + 1] = resolver.solve_positions(t[k + 1 : k + 2], r[k + 1], state[red], state[non])[0]
     qd_full, qdd_full = pinv_rates(problem, q, v, a)
     qd = resolver.velocities(q, v, qd_full[:, red])
