@@ -92,7 +92,7 @@ def _names(values, known, what: str) -> list[str]:
 def build_parser(methods, costs) -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
-        description="Plan point-to-point motions of a redundant arm on a free-floating base that minimise the "
+        description="Plan point-to-point motions of a redundant arm on a spacecraft or station that minimise the "
                     "base reaction (CMU-RI-TR-88-17), and write CSV, JSON and the report's Figures 4-9.",
     )
     parser.add_argument("--config", type=Path, default=None,
