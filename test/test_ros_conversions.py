@@ -1,0 +1,289 @@
+"""base_reaction_planner.ros_conversions without DDS: request → problem, Plan → messages."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from ros_helpers import PARAMS_FILE, make_request, stamps_ns, times_ns
+
+from base_reaction_planner import ros_conversions as conv
+from base_reaction_planner.core import config, errors, planner
+from base_reaction_planner.core.problem import PlanningProblem
+
+
+@pytest.fixture(scope='module')
+def srv():
+    from base_reaction_planner_interfaces.srv import PlanPointToPoint
+
+    return PlanPointToPoint
+
+
+@pytest.fixture(scope='module')
+def params():
+    return config.read_params_file(PARAMS_FILE)
+
+
+@pytest.fixture(scope='module')
+def problem(params):
+    return PlanningProblem(
+        config.build_chain(params), np.array(params['start_positions']), np.array(params['goal']),
+        params['duration'], params['max_acceleration'], tuple(params['robot.redundant_joints']),
+        config.build_settings(params))
+
+
+@pytest.fixture(scope='module')
+def plan(problem):
+    return planner.plan(problem, 'fixed', 'force')
+
+
+def _joint_state(names, positions):
+    from sensor_msgs.msg import JointState
+
+    return JointState(name=list(names), position=[float(v) for v in positions])
+
+
+# ----------------------------------------------------------------- time
+
+
+@pytest.mark.parametrize('seconds, sec, nanosec', [
+    (0.0, 0, 0), (0.01, 0, 10_000_000), (1.37, 1, 370_000_000), (2.0, 2, 0), (1e-9, 0, 1), (0.4e-9, 0, 0),
+    (12345.000000001, 12345, 1),
+])
+def test_duration_msg_rounds_to_the_nanosecond(seconds, sec, nanosec):
+    msg = conv.duration_msg(seconds)
+    assert (msg.sec, msg.nanosec) == (sec, nanosec)
+    assert abs(conv.seconds_of(msg) - seconds) <= 5e-10
+
+
+def test_grid_times_survive_the_round_trip_to_1e12():
+    t = np.arange(201) * 0.01
+    back = np.array([conv.seconds_of(conv.duration_msg(v)) for v in t])
+    assert np.max(np.abs(back - t)) < 1e-12
+
+
+def test_time_msg_from_nanoseconds():
+    msg = conv.time_msg(1_700_000_000_123_456_789)
+    assert (msg.sec, msg.nanosec) == (1_700_000_000, 123_456_789)
+    assert conv.nanoseconds_of(msg) == 1_700_000_000_123_456_789
+
+
+# ----------------------------------------------------------- error codes
+
+
+def test_every_core_error_maps_to_its_constant(srv):
+    classes = [c for c in vars(errors).values() if isinstance(c, type) and issubclass(c, errors.PlanningError)]
+    assert len(classes) >= 7
+    for cls in classes:
+        want = getattr(srv.Response, cls.code.upper())
+        assert conv.error_code(cls('x'), srv.Response) == want, cls
+    assert conv.error_code(errors.SingularPath('x'), srv.Response) == srv.Response.SINGULAR_PATH
+    assert conv.error_code(errors.JointLimitViolation('x'), srv.Response) == srv.Response.JOINT_LIMITS
+
+
+def test_other_exceptions_are_internal_errors(srv):
+    for exc in (RuntimeError('x'), np.linalg.LinAlgError('Singular matrix'), KeyError('k'), errors.PlanningError()):
+        assert conv.error_code(exc, srv.Response) == srv.Response.INTERNAL_ERROR
+
+
+def test_fill_error_messages(srv):
+    res = conv.fill_error(srv.Response(), errors.InfeasibleTiming('too fast: 1.5 m/s^2 needed'))
+    assert (res.success, res.error_code, res.message) == (False, srv.Response.INFEASIBLE_TIMING,
+                                                          'too fast: 1.5 m/s^2 needed')
+    res = conv.fill_error(srv.Response(), ZeroDivisionError('division by zero'))
+    assert res.error_code == srv.Response.INTERNAL_ERROR
+    assert res.message == 'internal error: ZeroDivisionError: division by zero'
+
+
+# ------------------------------------------------------------- requests
+
+
+def test_empty_request_takes_every_value_from_the_parameters(params):
+    resolved = conv.resolve_request(make_request(), params)
+    p = resolved.problem
+    assert resolved.method == params['method'] and resolved.cost == params['cost']
+    assert resolved.start_source == 'parameter'
+    assert p.start_positions.tolist() == params['start_positions']
+    assert p.goal.tolist() == params['goal']
+    assert p.duration == params['duration'] and p.max_acceleration == params['max_acceleration']
+    assert p.settings == config.build_settings(params)
+    assert p.redundant_joints == tuple(params['robot.redundant_joints'])
+    assert p.chain.joint_names == params['robot.joint_names']
+
+
+def test_request_fields_override_the_parameters(params):
+    request = make_request(start_positions=[0.1, 0.2, 0.3, 0.4], goal=(1.0, 0.5, 0.25), duration=3.0,
+                           max_acceleration=1.25, time_step=0.05, cost='moment', method='pinv')
+    resolved = conv.resolve_request(request, params)
+    p = resolved.problem
+    assert resolved.start_source == 'request'
+    assert (resolved.method, resolved.cost) == ('pinv', 'moment')
+    assert p.start_positions.tolist() == [0.1, 0.2, 0.3, 0.4]
+    assert p.goal.tolist() == [1.0, 0.5, 0.25]
+    assert (p.duration, p.max_acceleration, p.settings.time_step) == (3.0, 1.25, 0.05)
+
+
+def test_the_method_follows_the_core_method_list(params):
+    for method in planner.METHODS:
+        assert conv.resolve_request(make_request(method=method), params).method == method
+    with pytest.raises(errors.InvalidRequest, match="unknown method 'bogus'") as info:
+        conv.resolve_request(make_request(method='bogus'), params)
+    assert all(m in str(info.value) for m in planner.METHODS)
+
+
+def test_unknown_cost(params):
+    with pytest.raises(errors.InvalidRequest, match="unknown cost 'torque'; known costs: force, moment, combined"):
+        conv.resolve_request(make_request(cost='torque'), params)
+
+
+@pytest.mark.parametrize('fields, pattern', [
+    (dict(duration=math.nan), 'duration must be finite, got nan'),
+    (dict(duration=math.inf), 'duration must be finite, got inf'),
+    (dict(max_acceleration=-math.inf), 'max_acceleration must be finite, got -inf'),
+    (dict(time_step=math.nan), 'time_step must be finite'),
+    (dict(goal=(0.0, math.nan, 0.0)), r'goal must be finite, got \[0.0, nan, 0.0\]'),
+    (dict(start_positions=[0.0, 0.0, math.inf, 0.0]), 'start_positions must be finite'),
+    (dict(duration=-1.0), r'duration must be > 0 s \(0 means the parameter, 2 s\), got -1'),
+    (dict(max_acceleration=-0.5), r'max_acceleration must be > 0 m/s\^2 .*got -0.5'),
+    (dict(time_step=-0.01), 'time_step must be > 0 s .*got -0.01'),
+    (dict(start_positions=[0.0, 1.0]), r'start_positions has 2 values but the arm has 4 joints \(joint_1, '),
+])
+def test_bad_fields_are_invalid_requests(params, fields, pattern):
+    with pytest.raises(errors.InvalidRequest, match=pattern):
+        conv.resolve_request(make_request(**fields), params)
+
+
+def test_start_outside_the_limits_is_an_invalid_start_state(params):
+    with pytest.raises(errors.InvalidStartState, match='joint_2 = 3e.09 is outside its limits'):
+        conv.resolve_request(make_request(start_positions=[0.0, 3e9, 0.0, 0.0]), params)
+
+
+def test_joint_states_matched_by_name_extras_ignored(params):
+    state = _joint_state(['gripper', 'joint_4', 'joint_2', 'joint_1', 'joint_3'], [9.0, 0.4, 0.2, 0.1, 0.3])
+    resolved = conv.resolve_request(make_request(), params, state)
+    assert resolved.start_source == 'joint_states'
+    assert resolved.problem.start_positions.tolist() == [0.1, 0.2, 0.3, 0.4]
+
+
+def test_request_start_wins_over_joint_states(params):
+    state = _joint_state(['joint_1', 'joint_2', 'joint_3', 'joint_4'], [0.1, 0.2, 0.3, 0.4])
+    resolved = conv.resolve_request(make_request(start_positions=params['start_positions']), params, state)
+    assert resolved.start_source == 'request'
+    assert resolved.problem.start_positions.tolist() == params['start_positions']
+
+
+def test_joint_states_missing_a_joint(params):
+    state = _joint_state(['joint_1', 'joint_2', 'wrist'], [0.1, 0.2, 0.3])
+    with pytest.raises(errors.InvalidStartState, match=r'lacks joint_3, joint_4 \(it names joint_1, joint_2, wrist'):
+        conv.resolve_request(make_request(), params, state)
+
+
+def test_joint_states_with_unequal_names_and_positions(params):
+    state = _joint_state(['joint_1', 'joint_2', 'joint_3', 'joint_4'], [0.1, 0.2])
+    with pytest.raises(errors.InvalidStartState, match='4 names but 2 positions'):
+        conv.resolve_request(make_request(), params, state)
+
+
+def test_zero_goal_means_the_goal_parameter(params):
+    assert conv.resolve_request(make_request(goal=(0.0, 0.0, 0.0)), params).problem.goal.tolist() == params['goal']
+    assert conv.resolve_request(make_request(goal=(0.0, 0.0, 0.1)), params).problem.goal.tolist() == [0, 0, 0.1]
+
+
+# ------------------------------------------------------------ messages
+
+
+def test_joint_trajectory_carries_the_plan_exactly(plan, params):
+    traj = conv.joint_trajectory(plan, plan.problem.start_positions)
+    assert (traj.header.stamp.sec, traj.header.stamp.nanosec) == (0, 0)
+    assert traj.header.frame_id == 'base_link'
+    assert list(traj.joint_names) == params['robot.joint_names']
+    assert len(traj.points) == len(plan.time)
+    for k, point in enumerate(traj.points):
+        assert list(point.positions) == plan.positions[k].tolist()
+        assert list(point.velocities) == plan.velocities[k].tolist()
+        assert list(point.accelerations) == plan.accelerations[k].tolist()
+        assert len(point.effort) == 0
+    ns = times_ns(traj)
+    assert ns[0] == 0 and np.all(np.diff(ns) > 0)
+    assert np.max(np.abs(ns * 1e-9 - plan.time)) < 1e-12
+
+
+def test_first_point_is_the_start_state(plan):
+    start = plan.problem.start_positions
+    noisy = dataclasses.replace(plan, positions=plan.positions + np.r_[[[0.0, 3e-16, -2e-13, 0.0]],
+                                                                      np.zeros((len(plan.time) - 1, 4))])
+    traj = conv.joint_trajectory(noisy, start)
+    assert list(traj.points[0].positions) == start.tolist()
+    assert conv.executability(noisy, start) == (True, [])
+    far = dataclasses.replace(plan, positions=plan.positions + 1e-6)
+    assert list(conv.joint_trajectory(far, start).points[0].positions) == far.positions[0].tolist()
+    ok, reasons = conv.executability(far, start)
+    assert not ok and 'first point differs from the start state by 1e-06' in reasons[0]
+
+
+def test_times_that_do_not_increase_are_refused(plan):
+    bad = dataclasses.replace(plan, time=np.r_[plan.time[:3], plan.time[2] + 1e-10, plan.time[4:]])
+    with pytest.raises(ValueError, match='strictly increasing at sample 3'):
+        conv.joint_trajectory(bad)
+
+
+def test_executability_at_rest_means_float_epsilon(plan):
+    assert conv.FLOAT_EPSILON == pytest.approx(1.1920929e-07)
+    assert conv.executability(plan) == (True, [])
+    for value, ok in ((1e-8, True), (conv.FLOAT_EPSILON, True), (2e-7, False), (-3e-4, False)):
+        qd = plan.velocities.copy()
+        qd[-1, 2] = value
+        verdict, reasons = conv.executability(dataclasses.replace(plan, velocities=qd))
+        assert verdict is ok, (value, reasons)
+        if not ok:
+            assert 'last point is not at rest: velocity of joint_3' in reasons[0]
+            assert f'{value:.6g}' in reasons[0]
+    qd = plan.velocities.copy()
+    qd[0, 0] = 0.5
+    verdict, reasons = conv.executability(dataclasses.replace(plan, velocities=qd))
+    assert not verdict and 'first point is not at rest: velocity of joint_1 is 0.5' in reasons[0]
+
+
+def test_the_core_verdict_counts(plan):
+    note = 'not executable: the redundant joint velocity jumps at 3 instants'
+    verdict, reasons = conv.executability(dataclasses.replace(plan, executable=False, notes=(note,)))
+    assert not verdict and reasons == [note]
+
+
+def test_base_wrenches_one_per_point(plan):
+    wrenches = conv.base_wrenches(plan)
+    traj = conv.joint_trajectory(plan)
+    assert len(wrenches) == len(traj.points)
+    np.testing.assert_array_equal(stamps_ns(wrenches), times_ns(traj))
+    for w, f, n in zip(wrenches, plan.base_force, plan.base_moment):
+        assert w.header.frame_id == 'base_link'
+        assert [w.wrench.force.x, w.wrench.force.y, w.wrench.force.z] == f.tolist()
+        assert [w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z] == n.tolist()
+    start = 1_800_000_000_000_000_001
+    later = conv.base_wrenches(plan, start)
+    np.testing.assert_array_equal(stamps_ns(later) - start, times_ns(traj))
+    again = conv.restamp(wrenches, start)
+    np.testing.assert_array_equal(stamps_ns(again), stamps_ns(later))
+    assert [w.wrench for w in again] == [w.wrench for w in wrenches]
+
+
+def test_fill_response(srv, plan, params):
+    resolved = conv.resolve_request(make_request(method='fixed', cost='force'), params)
+    res = conv.fill_response(srv.Response(), resolved, plan, plan, 0.25)
+    assert res.success and res.error_code == srv.Response.SUCCESS and res.executable
+    assert res.peak_force == plan.summary.peak_force and res.rms_moment == plan.summary.rms_moment
+    assert res.cost_integral == res.baseline_cost_integral == plan.summary.cost_integral
+    assert res.planning_time == 0.25
+    assert res.message.startswith('method fixed, cost force, start from parameter: 201 points over 2 s')
+    assert res.message.endswith('executable')
+    res = conv.fill_response(srv.Response(), resolved, plan, None, 0.25, 'fixed hits joint_2 limit')
+    assert math.isnan(res.baseline_peak_force) and math.isnan(res.baseline_cost_integral)
+    assert 'baseline (fixed) failed: fixed hits joint_2 limit' in res.message
+    moving = plan.velocities.copy()
+    moving[-1, 1] = 1e-3
+    res = conv.fill_response(srv.Response(), resolved, dataclasses.replace(plan, velocities=moving), plan, 0.1)
+    assert res.success and not res.executable
+    assert 'NOT EXECUTABLE: the last point is not at rest: velocity of joint_2 is 0.001' in res.message
