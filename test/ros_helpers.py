@@ -3,7 +3,7 @@
 The planner node runs in its own rclpy Context (its own DDS participant) on a
 MultiThreadedExecutor in a background thread, as ``planner_node`` runs it;
 the test's clients, subscribers and publishers live in a second Context with
-its own executor thread, so every call and message crosses Fast DDS on
+its own (single-threaded) executor thread, so every call and message crosses Fast DDS on
 loopback (conftest.py has set ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a
 per-run ROS_DOMAIN_ID before rclpy was imported). Each planner gets its own
 namespace, which also shows that its service and topics are relative names.
@@ -117,11 +117,15 @@ class RosRig:
     """Two contexts: ``server`` runs planner nodes, ``client_node`` talks to them."""
 
     def __init__(self):
-        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
         from rclpy.node import Node
 
+        # The planner as planner_node runs it; the test side single-threaded: its callbacks
+        # are trivial, and rclpy's MultiThreadedExecutor (7.1.6) re-submits queued tasks in a
+        # hot loop under GIL contention, which in one process starves the planner's playback
+        # timer for hundreds of ms (the node alone in its own process is not affected).
         self.server = _Spinner(MultiThreadedExecutor)
-        self.client_side = _Spinner(MultiThreadedExecutor)
+        self.client_side = _Spinner(SingleThreadedExecutor)
         self.client_node = Node(f'test_client_{os.getpid()}', context=self.client_side.context)
         self.client_side.executor.add_node(self.client_node)
         self._extra_nodes = []

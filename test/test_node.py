@@ -90,8 +90,11 @@ def _subscribe(rig, planner, depth=1000):
     sub = rig.client_node.create_subscription(
         WrenchStamped, planner.name('base_wrench'), on_message,
         QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE))
-    wait_for(lambda: planner.node.count_subscribers(planner.name('base_wrench')) >= 1,
-             what='base_wrench subscription to match')
+    # Both ends must know each other: a reliable sample sent before the reader has matched
+    # the writer is only delivered on a later heartbeat (a stall that looks like bad pacing).
+    wait_for(lambda: planner.node.count_subscribers(planner.name('base_wrench')) >= 1
+             and rig.client_node.count_publishers(planner.name('base_wrench')) >= 1,
+             what='base_wrench publisher and subscription to match')
 
     def snapshot():
         with lock:
@@ -249,7 +252,7 @@ def test_realtime_playback_is_paced_and_a_new_plan_stops_the_old(rig):
         # arrival - time_from_start about constant (a burst would spread it over the whole 1 s).
         offset = arrival - sent - t
         assert offset.min() >= -0.01, f'sample {int(offset.argmin())} came {-offset.min():.3f} s early'
-        assert offset.max() - offset.min() < 0.5, (offset.min(), offset.max())
+        assert offset.max() - offset.min() < 0.25, (offset.min(), offset.max())
         span = arrival[-1] - arrival[0]
         assert 0.9 <= span <= 2.5, f'playback of a 1 s plan took {span:.3f} s'
         wait_for(lambda: not planner.node.playback_active(), timeout=2, what='playback end')
