@@ -32,9 +32,9 @@ base_reaction_planner:
                  0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
                  0.01, 0.0, 0.0, 0.8333333333333334, 0.0, 0.8333333333333334]
       # The report sets no joint limits: left wide (+-1e9 means "none").
-      position_lower: [-1.0e9, -1.0e9, -1.0e9, -1.0e9]
-      position_upper: [1.0e9, 1.0e9, 1.0e9, 1.0e9]
-      velocity_limits: [1.0e9, 1.0e9, 1.0e9, 1.0e9]
+      position_lower: [-1.0e+9, -1.0e+9, -1.0e+9, -1.0e+9]
+      position_upper: [1.0e+9, 1.0e+9, 1.0e+9, 1.0e+9]
+      velocity_limits: [1.0e+9, 1.0e+9, 1.0e+9, 1.0e+9]
       gravity: [0.0, 0.0, 0.0]                   # microgravity
       redundant_joints: [joint_1]                # q_r = q1, eq. (40)
     # §8.1: r_i = FK(start_positions) = [1.5, 0.5, 0.5] m (to ~1e-8 m)
@@ -49,7 +49,7 @@ base_reaction_planner:
     cycloid_root: upper                          # upper: the report's c = 0.79; lower: c = -0.24
     shape_degree: 1                              # f = [1, t], eq. (42)
     ik_tolerance: 1.0e-10                        # [m]
-    max_condition: 1.0e8
+    max_condition: 1.0e+8
     local_brake_time: 0.5                        # [s]
     step_solver: newton                          # newton | hooke_jeeves (local method)
     report_step_solver: hooke_jeeves             # hooke_jeeves (as the report) | newton

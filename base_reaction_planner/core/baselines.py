@@ -12,6 +12,7 @@ import time
 import numpy as np
 
 from .cost import CostWeights
+from .errors import SingularPath
 from .kinematics import chain_motion, jacobian_dot, jacobian_of_motion
 from .plan import Plan, assemble
 from .problem import PlanningProblem
@@ -77,13 +78,17 @@ def plan_pinv(problem: PlanningProblem, weights: CostWeights, cost: str, combine
     for k in range(t.size - 1):
         h = (t[k + 1] - t[k]) / PINV_SUBSTEPS
         state = q[k].copy()
-        for j in range(PINV_SUBSTEPS):
-            v0, vm, v1 = stage_v[k, 2 * j], stage_v[k, 2 * j + 1], stage_v[k, 2 * j + 2]
-            k1 = rate(state, v0)
-            k2 = rate(state + h / 2 * k1, vm)
-            k3 = rate(state + h / 2 * k2, vm)
-            k4 = rate(state + h * k3, v1)
-            state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        try:
+            for j in range(PINV_SUBSTEPS):
+                v0, vm, v1 = stage_v[k, 2 * j], stage_v[k, 2 * j + 1], stage_v[k, 2 * j + 2]
+                k1 = rate(state, v0)
+                k2 = rate(state + h / 2 * k1, vm)
+                k3 = rate(state + h / 2 * k2, vm)
+                k4 = rate(state + h * k3, v1)
+                state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        except np.linalg.LinAlgError:
+            raise SingularPath(f"J loses rank along the path between t = {t[k]:.4g} s and {t[k + 1]:.4g} s "
+                               f"near q = {np.array2string(state, precision=5)}: J⁺ is undefined") from None
         q[k + 1] = resolver.solve_positions(t[k + 1 : k + 2], r[k + 1], state[red], state[non])[0]
     qd_full, qdd_full = pinv_rates(problem, q, v, a)
     qd = resolver.velocities(q, v, qd_full[:, red])

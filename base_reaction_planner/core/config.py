@@ -169,7 +169,10 @@ def read_params_file(path, node_name: str = NODE_NAME) -> dict:
     except OSError as exc:
         raise ConfigError(f"cannot read config {path}: {exc.strerror}") from None
     except yaml.YAMLError as exc:
-        raise ConfigError(f"config {path} is not valid YAML: {exc}") from None
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or "syntax error"
+        raise ConfigError(f"config {path} is not valid YAML{where}: {problem}") from None
     if not isinstance(tree, dict):
         raise ConfigError(f"config {path}: expected '{node_name}: ros__parameters: ...' at the top")
     section = tree.get(node_name, tree.get("/**"))

@@ -41,14 +41,15 @@ def combined_weights(force_mean_square: float, moment_mean_square: float) -> Cos
     """Case 3, eqs. (38)–(39) as corrected: w₁ = 1/F_avg², w₂ = 1/N_avg².
 
     F_avg² is the time average of F₀ᵀF₀ over the Case 1 (``force``) plan,
-    N_avg² that of N₀ᵀN₀ over the Case 2 (``moment``) plan.
+    N_avg² that of N₀ᵀN₀ over the Case 2 (``moment``) plan. A term whose
+    optimum exerts no reaction at all (a motion of zero length) keeps weight
+    1: there is nothing to scale.
     """
-    if not force_mean_square > 0.0 or not moment_mean_square > 0.0:
-        raise InvalidRequest(
-            "the combined cost needs non-zero mean-square base force and moment from the force and moment plans "
-            f"(got {force_mean_square:g} N^2 and {moment_mean_square:g} N^2 m^2): the motion exerts no reaction"
-        )
-    return CostWeights(1.0 / force_mean_square, 1.0 / moment_mean_square)
+    for value in (force_mean_square, moment_mean_square):
+        if not np.isfinite(value) or value < 0.0:
+            raise InvalidRequest(f"mean-square reactions must be finite and >= 0, got {value}")
+    return CostWeights(1.0 / force_mean_square if force_mean_square > 0.0 else 1.0,
+                       1.0 / moment_mean_square if moment_mean_square > 0.0 else 1.0)
 
 
 def case_weights(case: str) -> CostWeights:

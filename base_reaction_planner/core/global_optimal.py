@@ -39,6 +39,8 @@ from .timing import knot_times
 SPLINE_DEGREE = 5
 POSITION_STEP = 1e-5  # central-difference step in q_r [rad or m]
 QUADRATURE_POINTS = 4  # Gauss–Legendre nodes per spline interval
+QUADRATURE_INTERVALS = 32  # quadrature partition (at least twice the spline's), the same for every level
+LIMIT_TIGHTENINGS = 4  # at most this many re-solves with limits moved in by the overshoot between nodes
 
 
 @dataclass(frozen=True)
@@ -188,6 +190,8 @@ class IntegralCost:
         self.scale = np.sqrt(quadrature)[:, None] * sqrt_q[None, :]
         self._key = None
         self._lin = None
+        self._state_key = None
+        self._state = None
 
     def motion(self, x: np.ndarray):
         theta = x.reshape(self.basis.size, self.r)
@@ -201,9 +205,24 @@ class IntegralCost:
             self._key = key
         return self._lin
 
+    def outputs(self, x: np.ndarray) -> np.ndarray:
+        """y = [F₀, N₀, q, q̇] per node at Θ = x (no derivatives)."""
+        key = x.tobytes()
+        if key == self._key:
+            return self._lin[0]
+        if key != self._state_key:
+            q, qd, qdd = self.ev.motion(*self.motion(x))
+            self._state = (self.ev.outputs(q, qd, qdd), q)
+            self._state_key = key
+        return self._state[0]
+
+    def positions(self, x: np.ndarray) -> np.ndarray:
+        """q (N, m) per node at Θ = x."""
+        self.outputs(x)
+        return self._lin[4][0] if x.tobytes() == self._key else self._state[1]
+
     def residuals(self, x: np.ndarray) -> np.ndarray:
-        y = self._linearised(x)[0]
-        return (y[:, :6] * self.scale).ravel()
+        return (self.outputs(x)[:, :6] * self.scale).ravel()
 
     def output_jacobian(self, x: np.ndarray, rows: slice) -> np.ndarray:
         """∂y[:, rows]/∂x, shape (N, len(rows), n_free·r)."""
@@ -228,16 +247,18 @@ class IntegralCost:
         return theta.ravel()
 
 
-def _limit_constraints(cost: IntegralCost, x0: np.ndarray):
-    """SLSQP inequality constraints g(x) ≥ 0 for joint position and speed limits at every sample."""
+def _limit_constraints(cost: IntegralCost, x0: np.ndarray, margins: tuple[float, float]):
+    """SLSQP inequality constraints g(x) ≥ 0 for joint position and speed limits at every node,
+    each limit moved inwards by ``margins`` (position, speed) so that they also hold between nodes."""
     chain = cost.ev.chain
     m = chain.dof
-    low, high, vmax = chain.lower_limits, chain.upper_limits, chain.velocity_limits
+    low, high = chain.lower_limits + margins[0], chain.upper_limits - margins[0]
+    vmax = chain.velocity_limits - margins[1]
     active_pos = np.isfinite(low) & (np.abs(low) < 1e8) | np.isfinite(high) & (np.abs(high) < 1e8)
     active_vel = np.isfinite(vmax) & (vmax < 1e8)
 
     def values(x):
-        y = cost._linearised(x)[0]
+        y = cost.outputs(x)
         q, qd = y[:, 6:6 + m], y[:, 6 + m:]
         parts = [(q - low)[:, active_pos], (high - q)[:, active_pos], (vmax - qd)[:, active_vel],
                  (vmax + qd)[:, active_vel]]
@@ -252,9 +273,10 @@ def _limit_constraints(cost: IntegralCost, x0: np.ndarray):
     return {"type": "ineq", "fun": values, "jac": jac}
 
 
-def _violation(plan_q: np.ndarray, plan_qd: np.ndarray, chain) -> float:
+def _violation(q: np.ndarray, qd: np.ndarray, chain) -> tuple[float, float]:
+    """How far samples exceed the (position, speed) limits; zero where they do not."""
     low, high, vmax = chain.lower_limits, chain.upper_limits, chain.velocity_limits
-    return float(max(np.max(low - plan_q), np.max(plan_q - high), np.max(np.abs(plan_qd) - vmax), 0.0))
+    return (float(max(np.max(low - q), np.max(q - high), 0.0)), float(max(np.max(np.abs(qd) - vmax), 0.0)))
 
 
 def _interpolate_q(t_new: np.ndarray, t_old: np.ndarray, q_old: np.ndarray) -> np.ndarray:
@@ -279,7 +301,8 @@ def optimise(problem: PlanningProblem, weights: CostWeights, starts: dict[str, t
     previous = None
     while True:
         breaks = knot_times(timing, intervals)
-        nodes, quad = gauss_nodes(breaks, QUADRATURE_POINTS)
+        quadrature_breaks = knot_times(timing, max(QUADRATURE_INTERVALS, 2 * intervals))
+        nodes, quad = gauss_nodes(quadrature_breaks, QUADRATURE_POINTS)
         guess = None if best is None else _interpolate_q(nodes, *best)
         ev = PathEvaluator(problem, nodes, guess)
         basis = SplineBasis.build(nodes, breaks, s.global_zero_end_acceleration)
@@ -295,16 +318,16 @@ def optimise(problem: PlanningProblem, weights: CostWeights, starts: dict[str, t
         for x0 in guesses:
             ev.q_last = guess
             sol = least_squares(cost.residuals, x0, jac=cost.jacobian, method="trf", x_scale="jac",
-                                ftol=1e-12, xtol=1e-12, gtol=1e-12, max_nfev=100)
+                                ftol=1e-10, xtol=1e-10, gtol=1e-10, max_nfev=100)
             results.append((cost.value(sol.x), sol.x))
         value, x = min(results, key=lambda item: item[0])
-        y = cost._linearised(x)
+        y = cost.outputs(x)
         m = problem.chain.dof
-        if _violation(y[0][:, 6:6 + m], y[0][:, 6 + m:], problem.chain) > 0.0:
-            x, value = _constrained(cost, x, guesses[0])
+        if max(_violation(y[:, 6:6 + m], y[:, 6 + m:], problem.chain)) > 0.0:
+            x, value = _constrained(cost, x, guesses[0], (0.0, 0.0))
         evaluations += ev.evaluations
         history.append((intervals, value))
-        best = (nodes, cost._linearised(x)[4][0])
+        best = (nodes, cost.positions(x))
         converged = previous is not None and abs(previous - value) <= s.global_tolerance * abs(value)
         if converged or 2 * intervals > s.global_max_intervals:
             return cost, x, history, evaluations, converged
@@ -312,9 +335,10 @@ def optimise(problem: PlanningProblem, weights: CostWeights, starts: dict[str, t
         intervals *= 2
 
 
-def _constrained(cost: IntegralCost, x: np.ndarray, x_safe: np.ndarray) -> tuple[np.ndarray, float]:
-    """Minimise J under the joint limits; start from the fixed solution if it is feasible."""
-    constraint = _limit_constraints(cost, x)
+def _constrained(cost: IntegralCost, x: np.ndarray, x_safe: np.ndarray,
+                 margins: tuple[float, float]) -> tuple[np.ndarray, float]:
+    """Minimise J under the joint limits (moved in by ``margins``); start from x_safe if it is feasible."""
+    constraint = _limit_constraints(cost, x, margins)
     start = x_safe if np.min(constraint["fun"](x_safe)) >= 0.0 else x
     sol = minimize(cost.value, start, jac=lambda z: 2.0 * cost.jacobian(z).T @ cost.residuals(z), method="SLSQP",
                    constraints=[constraint], options={"maxiter": 300, "ftol": 1e-12})
@@ -328,18 +352,33 @@ def _constrained(cost: IntegralCost, x: np.ndarray, x_safe: np.ndarray) -> tuple
     return sol.x, cost.value(sol.x)
 
 
+def _on_grid(problem: PlanningProblem, cost: IntegralCost, x: np.ndarray, intervals: int):
+    """(t, q, q̇, q̈) of the spline Θ = x on the output grid."""
+    theta = x.reshape(cost.basis.size, cost.r)
+    t = problem.sample_times()
+    breaks = knot_times(problem.path().timing, intervals)
+    basis = SplineBasis.build(t, breaks, problem.settings.global_zero_end_acceleration)
+    ev = PathEvaluator(problem, t, _interpolate_q(t, cost.ev.t, cost.positions(x)))
+    q, qd, qdd = ev.motion(cost.qr0 + basis.values @ theta, basis.rates @ theta, basis.accelerations @ theta)
+    return t, q, qd, qdd
+
+
 def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, combined: CostWeights | None = None,
                 starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> Plan:
     """The integral-cost optimum, rest to rest; see the module docstring."""
     started = time.perf_counter()
     cost, x, history, evaluations, converged = optimise(problem, weights, starts)
-    theta = x.reshape(cost.basis.size, cost.r)
-    t = problem.sample_times()
-    breaks = knot_times(problem.path().timing, history[-1][0])
-    basis = SplineBasis.build(t, breaks, problem.settings.global_zero_end_acceleration)
-    qr = cost.qr0 + basis.values @ theta
-    ev = PathEvaluator(problem, t, _interpolate_q(t, cost.ev.t, cost._linearised(x)[4][0]))
-    q, qd, qdd = ev.motion(qr, basis.rates @ theta, basis.accelerations @ theta)
+    intervals = history[-1][0]
+    t, q, qd, qdd = _on_grid(problem, cost, x, intervals)
+    margins = np.zeros(2)
+    for _ in range(LIMIT_TIGHTENINGS):  # limits hold at the quadrature nodes; make them hold on the grid too
+        excess = np.array(_violation(q, qd, problem.chain))
+        if not np.any(excess > 0.0):
+            break
+        margins = margins + 2.0 * excess
+        x, value = _constrained(cost, x, np.zeros_like(x), tuple(margins))
+        history[-1] = (intervals, value)
+        t, q, qd, qdd = _on_grid(problem, cost, x, intervals)
     refinement = ", ".join(f"{k} intervals: J = {v:.10g}" for k, v in history)
     notes = [f"integral cost, Gauss quadrature per spline interval; refinement {refinement}"]
     if not converged:

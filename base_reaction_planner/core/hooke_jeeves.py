@@ -24,15 +24,24 @@ def hooke_jeeves(
     shrink: float = 0.5,
 ) -> SearchResult:
     """Minimise ``func`` from ``x0``: exploratory moves ±step per coordinate, pattern moves
-    along each success, the step halved when no move improves, stop when step < tolerance
-    or after ``max_evaluations`` calls.
+    along each success, the step halved when no move improves; stop when step < tolerance
+    or when ``max_evaluations`` calls are spent (never more), returning the best point seen.
     """
     count = 0
+    best = [np.array(x0, dtype=float).ravel(), np.inf]
+
+    class Budget(Exception):
+        pass
 
     def f(x: np.ndarray) -> float:
         nonlocal count
+        if count >= max_evaluations:
+            raise Budget
         count += 1
-        return float(func(x))
+        value = float(func(x))
+        if value < best[1]:
+            best[0], best[1] = x.copy(), value
+        return value
 
     def explore(x: np.ndarray, fx: float, step: float) -> tuple[np.ndarray, float]:
         x = x.copy()
@@ -46,20 +55,23 @@ def hooke_jeeves(
                     break
         return x, fx
 
-    base = np.array(x0, dtype=float).ravel()
-    f_base = f(base)
-    step = float(initial_step)
-    while step >= tolerance and count < max_evaluations:
-        x_new, f_new = explore(base, f_base, step)
-        if f_new < f_base:
-            while count < max_evaluations:
-                pattern = x_new + (x_new - base)
-                base, f_base = x_new, f_new
-                x_try, f_try = explore(pattern, f(pattern), step)
-                if f_try < f_base:
-                    x_new, f_new = x_try, f_try
-                else:
-                    break
-        else:
-            step *= shrink
-    return SearchResult(base, f_base, count)
+    base = best[0].copy()
+    try:
+        f_base = f(base)
+        step = float(initial_step)
+        while step >= tolerance:
+            x_new, f_new = explore(base, f_base, step)
+            if f_new < f_base:
+                while True:
+                    pattern = x_new + (x_new - base)
+                    base, f_base = x_new, f_new
+                    x_try, f_try = explore(pattern, f(pattern), step)
+                    if f_try < f_base:
+                        x_new, f_new = x_try, f_try
+                    else:
+                        break
+            else:
+                step *= shrink
+    except Budget:
+        pass
+    return SearchResult(best[0], best[1], count)

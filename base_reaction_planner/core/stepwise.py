@@ -125,8 +125,8 @@ def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -
     Each iteration evaluates the point and its central differences in one
     batch (1 + 2p states for p free coefficients), giving J = ∂ρ/∂x and the
     diagonal second derivatives ρ''; the Hessian is JᵀJ + diag(Σ ρ ρ''),
-    exact for p = 1 (the ``local`` default), Gauss–Newton's JᵀJ when that is
-    not positive definite. A step that does not lower B is halved back
+    exact for p = 1 (the ``local`` default), the least-norm Gauss–Newton step
+    when that is not positive definite (e.g. fewer residuals than coefficients). A step that does not lower B is halved back
     towards the best point. Once the model predicts a relative decrease
     below 1e-7, the next Newton point is within rounding of the minimum and
     is only checked, not differentiated again.
@@ -153,9 +153,9 @@ def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -
         grad = jac.T @ res[0]
         try:
             np.linalg.cholesky(hessian)
-        except np.linalg.LinAlgError:
-            hessian = jac.T @ jac + 1e-12 * np.eye(p)
-        dx = -np.linalg.solve(hessian, grad)
+            dx = -np.linalg.solve(hessian, grad)
+        except np.linalg.LinAlgError:  # not positive definite: the least-norm Gauss–Newton step
+            dx = np.linalg.lstsq(jac, -res[0], rcond=None)[0]
         predicted = -float(grad @ dx)  # B(x) − B(x + dx) for the quadratic model
         if predicted <= 1e-13 * cost:
             break
