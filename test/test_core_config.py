@@ -234,8 +234,6 @@ def test_invalid_yaml_is_an_error(tmp_path):
         config.read_params_file(path)
 
 
-@pytest.mark.xfail(strict=True, reason="ConfigError for invalid YAML embeds PyYAML's multi-line message "
-                   "(issue 2: a bad config is one clear line on stderr)")
 def test_invalid_yaml_error_is_one_line(tmp_path):
     path = tmp_path / "params.yaml"
     path.write_text("base_reaction_planner:\n  ros__parameters:\n    duration: [1, 2\n")

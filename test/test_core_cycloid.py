@@ -185,10 +185,11 @@ def test_zero_distance_plan_keeps_the_arm_still(method):
     assert plan.summary.impulse_count == 0
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError, reason="combined weights need a non-zero reaction: with D = 0 "
-                   "plan(..., 'combined') raises InvalidRequest instead of returning the stay-put plan")
-def test_zero_distance_plan_with_the_default_cost_keeps_the_arm_still():
-    plan = planner.plan(report_problem(goal=START_POINT.copy()), "fixed")  # default cost: combined
+@pytest.mark.parametrize("method", ["fixed", "global"])
+def test_zero_distance_plan_with_the_default_cost_keeps_the_arm_still(method):
+    """The default cost is ``combined``, whose weights come from the (zero) reactions of the force and moment plans."""
+    plan = planner.plan(report_problem(goal=START_POINT.copy()), method)
+    assert plan.cost == "combined"
     assert np.max(np.abs(plan.velocities)) <= 1e-12
     assert np.max(np.abs(plan.base_force)) <= 1e-12
 

@@ -179,26 +179,25 @@ def test_limits_that_do_not_bind_change_nothing():
     assert cost_of(plan, FORCE) == pytest.approx(cost_of(unconstrained, FORCE), rel=1e-9)
 
 
-@pytest.mark.xfail(strict=True, raises=JointLimitViolation, reason="bug: global imposes limits only at its "
-                   "Gauss nodes (not at t = T nor on the output grid); q1 ends at -0.0200003 and check_limits "
-                   "rejects the feasible request")
 def test_a_tight_position_limit_on_the_redundant_joint_is_respected():
     """q₁ may move only ±0.02 rad around its start (the unconstrained optimum goes to ≈ −0.038)."""
     plan = planner.plan(_limited_problem(lower=REPORT_START[0] - 0.02, upper=REPORT_START[0] + 0.02),
                         "global", "force")
     assert _respects_limits(plan)
+    assert plan.positions[:, 0].min() <= REPORT_START[0] - 0.02 + 1e-3  # the limit binds
     assert np.max(np.abs(plan.velocities[[0, -1]])) <= 1e-12
     assert tracking_error(plan) <= 1e-9
+    assert wrench_mismatch(plan) <= 1e-12
     j = cost_of(plan, FORCE)
     assert cost_of(report_plan("global", "force"), FORCE) <= j <= cost_of(report_plan("fixed", "force"), FORCE)
 
 
-@pytest.mark.xfail(strict=True, raises=JointLimitViolation, reason="bug: global imposes the speed limit only at "
-                   "its Gauss nodes; between them q1' reaches -0.0300016 and check_limits rejects the request")
 def test_a_velocity_limit_on_the_redundant_joint_is_respected():
     """|q̇₁| ≤ 0.03 rad/s (the unconstrained optimum peaks at ≈ 0.034 rad/s)."""
     plan = planner.plan(_limited_problem(max_velocity=0.03), "global", "force")
     assert _respects_limits(plan)
+    assert np.max(np.abs(plan.velocities[:, 0])) >= 0.03 - 1e-3  # the limit binds
+    assert np.max(np.abs(plan.velocities[[0, -1]])) <= 1e-12
     assert tracking_error(plan) <= 1e-9
     assert cost_of(plan, FORCE) <= cost_of(report_plan("fixed", "force"), FORCE)
 
@@ -256,10 +255,9 @@ def test_global_beats_local_on_the_seven_joint_chain():
     assert cost_of(seven_plan("global"), FORCE) <= cost_of(local, FORCE)
 
 
-@pytest.mark.xfail(strict=True, raises=np.linalg.LinAlgError, reason="bug: stepwise.newton's fallback Hessian "
-                   "JᵀJ + 1e-12·I is singular when the cost sees fewer residuals (3, moment only) than free "
-                   "coefficients (4 redundant joints)")
 def test_local_moment_case_on_the_seven_joint_chain():
+    """Moment-only weights see 3 residuals for 4 free coefficients per step: Newton's Hessian is singular there
+    (this raised numpy's LinAlgError before 078976f)."""
     plan = seven_plan("local", "moment")
     assert tracking_error(plan) <= 1e-9
     assert np.max(np.abs(plan.velocities[[0, -1]])) <= 1e-12

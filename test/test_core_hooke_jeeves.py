@@ -78,20 +78,15 @@ def test_initial_step_is_used():
     np.testing.assert_array_equal(res.x, [0.75, 0.75])
 
 
-@pytest.mark.parametrize("cap", [10, 25, 50, 101, 333])
-def test_evaluation_cap_bounds_the_work(cap):
-    """The search stops near the cap: at most one exploratory sweep (2n) plus one pattern point beyond it."""
-    f = Counted(rosenbrock)
-    res = hooke_jeeves(f, np.array([-1.2, 1.0]), initial_step=0.5, tolerance=1e-12, max_evaluations=cap)
-    assert res.evaluations == f.calls
-    assert cap <= f.calls <= cap + 2 * 2 + 1
-    assert res.value == rosenbrock(res.x)
-
-
-@pytest.mark.xfail(strict=True, reason="bug: hooke_jeeves checks the cap only between sweeps; it makes up to "
-                   "2n + 1 calls beyond max_evaluations (e.g. 13 calls for max_evaluations=10 in 2-D)")
-@pytest.mark.parametrize("cap", [10, 50])
+@pytest.mark.parametrize("cap", [1, 10, 25, 50, 101, 333])
 def test_evaluation_cap_is_never_exceeded(cap):
+    """Rosenbrock to 1e-12 needs far more than ``cap`` calls: the search spends exactly the cap, no more,
+    and returns the best point it saw."""
     f = Counted(rosenbrock)
-    hooke_jeeves(f, np.array([-1.2, 1.0]), initial_step=0.5, tolerance=1e-12, max_evaluations=cap)
-    assert f.calls <= cap
+    seen = []
+    res = hooke_jeeves(lambda x: seen.append(f(x)) or seen[-1], np.array([-1.2, 1.0]), initial_step=0.5,
+                       tolerance=1e-12, max_evaluations=cap)
+    assert f.calls == cap
+    assert res.evaluations == f.calls
+    assert res.value == min(seen)
+    assert res.value == rosenbrock(res.x)
