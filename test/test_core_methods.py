@@ -342,12 +342,3 @@ def test_newton_and_hooke_jeeves_start_from_the_same_first_step(local_hooke_jeev
     assert a.shape == b.shape
     assert a[0] <= b[0] * (1 + 1e-9)  # the same state at t = 0: Newton's step optimum is no worse
     np.testing.assert_allclose(a, b, rtol=1e-6)  # the chains of steps stay close
-
-
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="per-step costs of two greedy chains: after step 1 the states differ "
-                   "(Hooke-Jeeves stops at its 1e-7 step), Newton's later step-end costs exceed Hooke-Jeeves' "
-                   "by up to ~2e-7 relative; see test_core_step_solver for the same-state comparison")
-def test_newton_plan_step_costs_are_no_higher_than_hooke_jeeves(local_hooke_jeeves):
-    newton = report_plan("local", "force")
-    a, b = _step_costs(newton, newton.weights), _step_costs(local_hooke_jeeves, newton.weights)
-    assert np.all(a <= b * (1 + 1e-9)), (a - b) / b

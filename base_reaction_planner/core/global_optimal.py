@@ -40,7 +40,8 @@ SPLINE_DEGREE = 5
 POSITION_STEP = 1e-5  # central-difference step in q_r [rad or m]
 QUADRATURE_POINTS = 4  # Gauss–Legendre nodes per spline interval
 QUADRATURE_INTERVALS = 32  # quadrature partition (at least twice the spline's), the same for every level
-LIMIT_TIGHTENINGS = 4  # at most this many re-solves with limits moved in by the overshoot between nodes
+LIMIT_TIGHTENINGS = 4
+GAUSS_NEWTON_FTOL = 1e-8  # Gauss–Newton stops once a step gains less than this, relative  # at most this many re-solves with limits moved in by the overshoot between nodes
 
 
 @dataclass(frozen=True)
@@ -279,6 +280,17 @@ def _violation(q: np.ndarray, qd: np.ndarray, chain) -> tuple[float, float]:
     return (float(max(np.max(low - q), np.max(q - high), 0.0)), float(max(np.max(np.abs(qd) - vmax), 0.0)))
 
 
+def solve_unconstrained(cost: IntegralCost, x0: np.ndarray) -> np.ndarray:
+    """Minimise J by trust-region Gauss–Newton (``scipy.optimize.least_squares``, TRF).
+
+    It stops when a step gains less than ``GAUSS_NEWTON_FTOL`` relative: J is
+    a large-residual problem whose Gauss–Newton tail converges only linearly,
+    and refinement needs J to 1e-4, not to rounding.
+    """
+    return least_squares(cost.residuals, x0, jac=cost.jacobian, method="trf", x_scale=1.0,
+                         ftol=GAUSS_NEWTON_FTOL, xtol=1e-12, gtol=1e-12, max_nfev=100).x
+
+
 def _interpolate_q(t_new: np.ndarray, t_old: np.ndarray, q_old: np.ndarray) -> np.ndarray:
     return np.column_stack([np.interp(t_new, t_old, q_old[:, j]) for j in range(q_old.shape[1])])
 
@@ -317,9 +329,8 @@ def optimise(problem: PlanningProblem, weights: CostWeights, starts: dict[str, t
         results = []
         for x0 in guesses:
             ev.q_last = guess
-            sol = least_squares(cost.residuals, x0, jac=cost.jacobian, method="trf", x_scale="jac",
-                                ftol=1e-10, xtol=1e-10, gtol=1e-10, max_nfev=100)
-            results.append((cost.value(sol.x), sol.x))
+            x = solve_unconstrained(cost, x0)
+            results.append((cost.value(x), x))
         value, x = min(results, key=lambda item: item[0])
         y = cost.outputs(x)
         m = problem.chain.dof
