@@ -6,7 +6,7 @@
 #   make test    lint, then pytest
 #   make lint    ruff
 #   make run     start the planner node with config/nasa_4dof.yaml
-#   make demo    tools/demo.py          make bench   benchmarks/run.py
+#   make demo    tools/demo.py          make bench   benchmarks/run.py + service_call.py
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
 
@@ -37,7 +37,7 @@ BUILD := build
 export AMENT_PREFIX_PATH := $(abspath $(VENV))
 
 PIP_INSTALL := $(VPY) -m pip install --disable-pip-version-check --no-input -q
-LINT_PATHS := base_reaction_planner test tools launch setup.py
+LINT_PATHS := base_reaction_planner test tools launch benchmarks setup.py
 PARAMS ?= config/nasa_4dof.yaml
 
 # File stamps: each step reruns only when its inputs change.
@@ -105,6 +105,7 @@ demo: $(STAMP_PKG)
 
 bench: $(STAMP_PKG)
 	$(VPY) benchmarks/run.py
+	$(VPY) benchmarks/service_call.py
 
 # What every recipe here sees (test/test_network_env.py checks it).
 ros-env:

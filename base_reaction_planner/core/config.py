@@ -65,7 +65,7 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
                   "start configuration used when a request and joint_states give none [rad or m]"),
     ParameterSpec("goal", [1.2, -0.5, 0.2], "float[]", "default end-effector goal in the base frame [m] (CLI)"),
     ParameterSpec("duration", 2.0, "float", "default motion time T [s]", low=1e-3, high=1e4),
-    ParameterSpec("max_acceleration", 2.0, "float", "default end-effector |a|max [m/s^2]", low=1e-9, high=1e6),
+    ParameterSpec("max_acceleration", 2.0, "float", "default bound on the end-effector acceleration [m/s^2]", low=1e-9, high=1e6),
     ParameterSpec("time_step", 0.1, "float", "default optimisation step of the per-step methods [s]", low=1e-4, high=1e3),
     ParameterSpec("cost", "combined", "str", "default cost case", choices=COST_CASES),
     ParameterSpec("method", "global", "str", "default planning method", choices=METHOD_NAMES),
