@@ -163,28 +163,28 @@ def _legend(ax) -> None:
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, framealpha=0.9)
 
 
-def figure4(plans_by_case: dict, baselines: dict | None = None, footnote: str = DEFAULT_FOOTNOTE) -> Figure:
-    """Figure 4: magnitude of the base force |F0|(t) for the cost cases (plus baselines)."""
+def _reaction_figure(title: str, ylabel: str, attribute: str, plans_by_case: dict, baselines: dict | None,
+                     footnote: str) -> Figure:
     method = _method_of(plans_by_case)
-    fig, ax = _new_figure(f"Figure 4. Magnitude of base force |F0|(t), Cases 1-3, method '{method}'", footnote)
-    _time_series(ax, plans_by_case, baselines or {}, lambda p: np.linalg.norm(p.base_force, axis=1),
-                 lambda s: np.linalg.norm(s.base_force, axis=1))
-    ax.set_ylabel("|F0| [N]")
+    fig, ax = _new_figure(f"{title}, Cases 1-3, method '{method}'", footnote)
+    _time_series(ax, plans_by_case, baselines or {}, lambda p: np.linalg.norm(getattr(p, attribute), axis=1),
+                 lambda s: np.linalg.norm(getattr(s, attribute), axis=1))
+    ax.set_ylabel(ylabel)
     _floor_at_zero(ax, plans_by_case)
     _legend(ax)
     return fig
+
+
+def figure4(plans_by_case: dict, baselines: dict | None = None, footnote: str = DEFAULT_FOOTNOTE) -> Figure:
+    """Figure 4: magnitude of the base force |F0|(t) for the cost cases (plus baselines)."""
+    return _reaction_figure("Figure 4. Magnitude of base force |F0|(t)", "|F0| [N]", "base_force", plans_by_case,
+                            baselines, footnote)
 
 
 def figure5(plans_by_case: dict, baselines: dict | None = None, footnote: str = DEFAULT_FOOTNOTE) -> Figure:
     """Figure 5: magnitude of the base moment |N0|(t) (about the base origin) for the cost cases."""
-    method = _method_of(plans_by_case)
-    fig, ax = _new_figure(f"Figure 5. Magnitude of base moment |N0|(t), Cases 1-3, method '{method}'", footnote)
-    _time_series(ax, plans_by_case, baselines or {}, lambda p: np.linalg.norm(p.base_moment, axis=1),
-                 lambda s: np.linalg.norm(s.base_moment, axis=1))
-    ax.set_ylabel("|N0| [N m]")
-    _floor_at_zero(ax, plans_by_case)
-    _legend(ax)
-    return fig
+    return _reaction_figure("Figure 5. Magnitude of base moment |N0|(t)", "|N0| [N m]", "base_moment",
+                            plans_by_case, baselines, footnote)
 
 
 def _ee_figure(number: int, axis: int, plans_by_case: dict, baselines: dict | None, footnote: str) -> Figure:
