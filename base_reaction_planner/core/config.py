@@ -17,10 +17,10 @@ from .chain import PRISMATIC, REVOLUTE, Link, SerialChain
 from .cost import COST_CASES
 from .cycloid import ROOTS
 from .dh import xyz_rpy_transform
+from .planner import DEFAULT_METHOD, METHODS
 from .problem import STEP_SOLVERS, HookeJeevesOptions, PlannerSettings
 
 NODE_NAME = "base_reaction_planner"
-METHOD_NAMES = ("global", "local", "report", "fixed", "pinv")
 PUBLISH_MODES = ("realtime", "burst")
 
 
@@ -68,7 +68,7 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("max_acceleration", 2.0, "float", "default bound on the end-effector acceleration [m/s^2]", low=1e-9, high=1e6),
     ParameterSpec("time_step", 0.1, "float", "default optimisation step of the per-step methods [s]", low=1e-4, high=1e3),
     ParameterSpec("cost", "combined", "str", "default cost case", choices=COST_CASES),
-    ParameterSpec("method", "global", "str", "default planning method", choices=METHOD_NAMES),
+    ParameterSpec("method", DEFAULT_METHOD, "str", "default planning method", choices=METHODS),
     ParameterSpec("sample_period", 0.01, "float", "output sample spacing [s]", low=1e-4, high=10.0),
     ParameterSpec("cycloid_root", "upper", "str", "cycloid root: upper (report's c) or lower", choices=ROOTS),
     ParameterSpec("shape_degree", 1, "int", "degree k of the shape functions f = [1, t, ..., t^k]", low=0, high=6),

@@ -298,8 +298,9 @@ def _interpolate_q(t_new: np.ndarray, t_old: np.ndarray, q_old: np.ndarray) -> n
 def optimise(problem: PlanningProblem, weights: CostWeights, starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None):
     """Converged optimum: (spline of the last level, its Θ, history of (intervals, J), evaluations).
 
-    J is integrated by Gauss–Legendre quadrature on each spline interval (not on
-    the output grid, which a fine spline could exploit between samples).
+    J is integrated by Gauss–Legendre quadrature on a partition at least twice
+    as fine as the spline's and the same on every level (not on the output
+    grid, which a fine spline could exploit between samples).
     ``starts`` maps a label to (t, q) samples of another plan, used as extra
     initial guesses on the first level (the zero start, q_r held still as in
     ``fixed``, is always tried).
@@ -391,7 +392,7 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
         history[-1] = (intervals, value)
         t, q, qd, qdd = _on_grid(problem, cost, x, intervals)
     refinement = ", ".join(f"{k} intervals: J = {v:.10g}" for k, v in history)
-    notes = [f"integral cost, Gauss quadrature per spline interval; refinement {refinement}"]
+    notes = [f"integral cost (Gauss quadrature); spline refinement {refinement}"]
     if not converged:
         notes.append(f"J not converged to {problem.settings.global_tolerance:g} relative by "
                      f"{history[-1][0]} spline intervals (global_max_intervals)")
