@@ -9,6 +9,9 @@ baseline) one set of six PNGs is drawn:
   x, y, z (t) of each case over the commanded straight line r(t)
 * ``fig9_q1_case3_<method>.png``: the redundant joint(s) of Case 3 (combined)
 
+and, when two methods or more are given, ``compare_methods_<case>.png``: |F0|
+and |N0| of every method for one cost case on shared axes.
+
 The baselines (``fixed``, ``pinv``; their motion does not depend on the cost
 case) are drawn on the same axes, dashed grey. A plan whose redundant-joint
 velocity jumps (the ``report`` method) also gets its optimiser's step-end
@@ -29,8 +32,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 __all__ = [
-    "BASELINE_METHODS", "DEFAULT_FOOTNOTE", "figure4", "figure5", "figure6", "figure7", "figure8", "figure9",
-    "write_figures",
+    "BASELINE_METHODS", "DEFAULT_FOOTNOTE", "comparison_figure", "figure4", "figure5", "figure6", "figure7",
+    "figure8", "figure9", "write_figures",
 ]
 
 BASELINE_METHODS = ("fixed", "pinv")
@@ -245,6 +248,37 @@ def figure9(plan, baselines: dict | None = None, footnote: str = DEFAULT_FOOTNOT
     return fig
 
 
+METHOD_COLORS = {"global": "tab:green", "local": "tab:orange", "report": "tab:purple", "fixed": "0.35",
+                 "pinv": "0.6"}
+
+
+def comparison_figure(plans_by_method: dict, case: str, footnote: str = DEFAULT_FOOTNOTE) -> Figure:
+    """|F0|(t) and |N0|(t) of every method for one cost case, on shared axes."""
+    fig = Figure(figsize=(_SIZE[0], 7.4), dpi=_DPI)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2, 1, sharex=True)
+    duration = 0.0
+    for method, plan in plans_by_method.items():
+        style = dict(BASELINE_STYLES.get(method, {"linewidth": 1.8}))
+        style["color"] = METHOD_COLORS.get(method, style.get("color"))
+        label = method + (" (not executable: velocity jumps)" if _has_jumps(plan) else "")
+        for ax, values in zip(axes, (plan.base_force, plan.base_moment)):
+            ax.plot(plan.time, np.linalg.norm(values, axis=1), label=label, **style)
+        duration = max(duration, float(plan.time[-1]))
+    axes[0].set_ylabel("|F0| [N]")
+    axes[1].set_ylabel("|N0| [N m]")
+    axes[1].set_xlabel("time t [s]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.set_ylim(bottom=0.0)
+        ax.set_xlim(-0.01 * duration, 1.01 * duration)
+    axes[0].set_title(f"Base reaction of every method, cost case '{case}' ({CASE_LABELS.get(case, case)})")
+    _legend(axes[0])
+    fig.subplots_adjust(left=0.08, right=0.72, bottom=0.1, top=0.94, hspace=0.08)
+    fig.text(0.01, 0.01, footnote, fontsize=7, color="0.4")
+    return fig
+
+
 def _slug(method: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in method)
 
@@ -279,4 +313,11 @@ def write_figures(plans_by_method_and_case: dict, out_dir, footnote: str = DEFAU
             path = out_dir / name
             fig.savefig(path, dpi=_DPI)
             written.append(path)
+    if len(plans) > 1:
+        for case in CASES:
+            by_method = {m: c[case] for m, c in plans.items() if case in c}
+            if len(by_method) > 1:
+                path = out_dir / f"compare_methods_{case}.png"
+                comparison_figure(by_method, case, footnote).savefig(path, dpi=_DPI)
+                written.append(path)
     return written

@@ -119,6 +119,7 @@ def test_figures_are_valid_non_trivial_pngs(figures_run):
     pngs = sorted(out_dir.glob("*.png"))
     expected = {f"fig{n}_{name}_local.png" for n, name in
                 ((4, "base_force"), (5, "base_moment"), (6, "ee_x"), (7, "ee_y"), (8, "ee_z"), (9, "q1_case3"))}
+    expected |= {f"compare_methods_{case}.png" for case in ("force", "moment", "combined")}
     assert {p.name for p in pngs} == expected
     for png in pngs:
         blob = png.read_bytes()
