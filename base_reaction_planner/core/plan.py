@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -56,7 +56,7 @@ class PlanSummary:
     max_tracking_error: float  # max |r(t) − g(q)| over the samples [m]
     start_speed: float  # max |q̇_i| at t = 0
     end_speed: float  # max |q̇_i| at t = T
-    planning_time: float  # wall time [s]
+    planning_time: float  # wall time [s]; for `combined` via plan_cases, with the force and moment plans it needs
     evaluations: int  # base-wrench evaluations spent planning
 
     def as_dict(self) -> dict:
@@ -98,12 +98,16 @@ class Plan:
     def base_frame(self) -> str:
         return self.problem.chain.base_frame
 
+    def with_cost(self, cost: str, weights: CostWeights) -> "Plan":
+        """The same motion judged by another cost case (for methods whose motion ignores the cost)."""
+        own = integrate(self.time, weights.evaluate(self.base_force, self.base_moment))
+        return replace(self, cost=cost, weights=weights, summary=replace(self.summary, cost_integral=own))
+
     def with_combined_integral(self, weights: CostWeights) -> "Plan":
         """The same plan with ∫B dt of the combined case filled in."""
         integrals = dict(self.summary.cost_integrals)
         integrals["combined"] = integrate(self.time, weights.evaluate(self.base_force, self.base_moment))
-        summary = PlanSummary(**{**self.summary.__dict__, "cost_integrals": integrals})
-        return Plan(**{**self.__dict__, "summary": summary})
+        return replace(self, summary=replace(self.summary, cost_integrals=integrals))
 
 
 def integrate(t: np.ndarray, y: np.ndarray) -> float:

@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from .baselines import plan_fixed, plan_pinv
-from .cost import COST_CASES, CostWeights, case_weights
-from .global_optimal import plan_global
+from .cost import COST_CASES, MOMENT, CostWeights, case_weights
 from .errors import InvalidRequest, JointLimitViolation
+from .global_optimal import plan_global
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
 from .stepwise import plan_stepwise
 
 METHODS = ("global", "local", "report", "fixed", "pinv")
 """Planning methods; see the README for what each does."""
+
+COST_FREE_METHODS = ("fixed", "pinv")
+"""Methods whose motion does not depend on the cost: planned once, judged by each case."""
 
 DEFAULT_METHOD = "global"
 
@@ -72,9 +77,14 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
         if case not in COST_CASES:
             raise InvalidRequest(f"unknown cost {case!r}; known costs: {', '.join(COST_CASES)}")
     force = plan(problem, method, "force")
-    moment = plan(problem, method, "moment")
+    moment = force.with_cost("moment", MOMENT) if method in COST_FREE_METHODS else plan(problem, method, "moment")
     combined = combined_from(force, moment)
     out = {"force": force.with_combined_integral(combined), "moment": moment.with_combined_integral(combined)}
     if "combined" in cases:
-        out["combined"] = check_limits(_run(problem, method, "combined", combined, combined))
+        if method in COST_FREE_METHODS:
+            out["combined"] = out["force"].with_cost("combined", combined)
+        else:
+            plan_c = check_limits(_run(problem, method, "combined", combined, combined))
+            spent = plan_c.summary.planning_time + force.summary.planning_time + moment.summary.planning_time
+            out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent))
     return {case: out[case] for case in cases}
