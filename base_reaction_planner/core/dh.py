@@ -11,11 +11,11 @@ def dh_transform(a, alpha, d, theta) -> np.ndarray:
     Arguments broadcast against each other; the result has shape ``(..., 4, 4)``.
     Lengths in m, angles in rad.
     """
-    a, alpha, d, theta = (np.asarray(x, dtype=float) for x in (a, alpha, d, theta))
+    a, alpha, d, theta = (np.asarray(x) for x in (a, alpha, d, theta))
     shape = np.broadcast_shapes(a.shape, alpha.shape, d.shape, theta.shape)
     ct, st = np.cos(theta), np.sin(theta)
     ca, sa = np.cos(alpha), np.sin(alpha)
-    out = np.zeros(shape + (4, 4))
+    out = np.zeros(shape + (4, 4), dtype=np.result_type(a, alpha, d, theta, float))
     out[..., 0, 0] = ct
     out[..., 0, 1] = -st * ca
     out[..., 0, 2] = st * sa

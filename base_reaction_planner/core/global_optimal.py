@@ -10,10 +10,10 @@ itself starts and ends at zero.
 
 J is the trapezoidal sum over the output grid, the same figure the plan
 summary reports. It is a sum of squares, so it is minimised by a
-trust-region Gauss–Newton method (``scipy.optimize.least_squares``) with the
-exact Jacobian structure: per sample, R depends on (q_r, q̇_r, q̈_r) only;
-it is affine in q̈_r and quadratic in q̇_r, so central differences in those
-are exact, and only ∂R/∂q_r carries an O(h²) difference error. The spline is
+trust-region Gauss–Newton method (``scipy.optimize.least_squares``) with an
+exact Jacobian: per sample, R depends on (q_r, q̇_r, q̈_r) only; it is affine
+in q̈_r and quadratic in q̇_r, so differences in those are exact, and ∂R/∂q_r
+comes from a complex step along the IK tangent (forward-mode accurate). The spline is
 refined (``global_intervals``, doubled) until J changes by less than
 ``global_tolerance`` relative. Joint limits, when the unconstrained optimum
 violates them, are imposed as constraints at every sample (SLSQP).
@@ -37,7 +37,7 @@ from .problem import PlanningProblem
 from .timing import knot_times
 
 SPLINE_DEGREE = 5
-POSITION_STEP = 1e-5  # central-difference step in q_r [rad or m]
+COMPLEX_STEP = 1e-30  # complex-step size for ∂/∂q_r [rad or m]
 QUADRATURE_POINTS = 4  # Gauss–Legendre nodes per spline interval
 QUADRATURE_INTERVALS = 32  # quadrature partition (at least twice the spline's), the same for every level
 LIMIT_TIGHTENINGS = 4
@@ -120,47 +120,36 @@ class PathEvaluator:
         return np.hstack([force, moment, q, qd])
 
     def linearise(self, qr, qdr, qddr):
-        """Outputs y (N, k) and per-sample ∂y/∂q_r, ∂y/∂q̇_r, ∂y/∂q̈_r, each (N, k, r)."""
+        """Outputs y (N, k) and per-sample ∂y/∂q_r, ∂y/∂q̇_r, ∂y/∂q̈_r, each (N, k, r).
+
+        ∂/∂q_r is a complex step along the IK tangent [−J_n⁻¹ J_r; I] (q_n
+        follows q_r on the path), exact to rounding; ∂/∂q̇_r and ∂/∂q̈_r are
+        differences of unit steps, exact because y is quadratic in q̇_r and
+        affine in q̈_r.
+        """
         n, r = qr.shape
         q = self.positions(qr)
-        jn_term = self._null_direction(q)  # (N, n_non, r): ∂q_n/∂q_r = −J_n⁻¹ J_r
-        h = POSITION_STEP
-        blocks_q, blocks_qdr, blocks_qddr = [q], [qdr], [qddr]
+        tangent = self._null_direction(q)  # (N, n_non, r): ∂q_n/∂q_r = −J_n⁻¹ J_r
+        eye = np.eye(r)
+        blocks_qdr = [qdr] + [qdr + sign * eye[i] for i in range(r) for sign in (1.0, -1.0)] + [qdr] * r
+        blocks_qddr = [qddr] * (1 + 2 * r) + [qddr + eye[i] for i in range(r)]
+        count = len(blocks_qdr)
+        real_q = np.tile(q, (count, 1))
+        qd = self.resolver.velocities(real_q, np.tile(self.v, (count, 1)), np.vstack(blocks_qdr))
+        qdd = self.resolver.accelerations(real_q, qd, np.tile(self.a, (count, 1)), np.vstack(blocks_qddr))
+        y = self.outputs(real_q, qd, qdd).reshape(count, n, -1)
+        stepped = np.tile(q.astype(complex), (r, 1)).reshape(r, n, -1)
         for i in range(r):
-            for sign in (1.0, -1.0):
-                qr_i = qr.copy()
-                qr_i[:, i] += sign * h
-                guess = q[:, self.non] + sign * h * jn_term[:, :, i]
-                blocks_q.append(self.resolver.solve_positions(self.t, self.r, qr_i, guess))
-                blocks_qdr.append(qdr)
-                blocks_qddr.append(qddr)
-        for i in range(r):
-            for sign in (1.0, -1.0):
-                qdr_i = qdr.copy()
-                qdr_i[:, i] += sign
-                blocks_q.append(q)
-                blocks_qdr.append(qdr_i)
-                blocks_qddr.append(qddr)
-        for i in range(r):
-            qddr_i = qddr.copy()
-            qddr_i[:, i] += 1.0
-            blocks_q.append(q)
-            blocks_qdr.append(qdr)
-            blocks_qddr.append(qddr_i)
-        count = len(blocks_q)
-        big_q = np.vstack(blocks_q)
-        qd = self.resolver.velocities(big_q, np.tile(self.v, (count, 1)), np.vstack(blocks_qdr))
-        qdd = self.resolver.accelerations(big_q, qd, np.tile(self.a, (count, 1)), np.vstack(blocks_qddr))
-        y = self.outputs(big_q, qd, qdd).reshape(count, n, -1)
+            stepped[i][:, self.red[i]] += 1j * COMPLEX_STEP
+            stepped[i][:, self.non] += 1j * COMPLEX_STEP * tangent[:, :, i]
+        stepped = stepped.reshape(r * n, -1)
+        qd_c = self.resolver.velocities(stepped, np.tile(self.v, (r, 1)), np.tile(qdr, (r, 1)))
+        qdd_c = self.resolver.accelerations(stepped, qd_c, np.tile(self.a, (r, 1)), np.tile(qddr, (r, 1)))
+        y_c = self.outputs(stepped, qd_c, qdd_c).reshape(r, n, -1)
         base = y[0]
-        k = base.shape[1]
-        dq = np.empty((n, k, r))
-        dv = np.empty((n, k, r))
-        da = np.empty((n, k, r))
-        for i in range(r):
-            dq[:, :, i] = (y[1 + 2 * i] - y[2 + 2 * i]) / (2 * h)
-            dv[:, :, i] = (y[1 + 2 * r + 2 * i] - y[2 + 2 * r + 2 * i]) / 2.0
-            da[:, :, i] = y[1 + 4 * r + i] - base
+        dq = np.moveaxis(y_c.imag / COMPLEX_STEP, 0, -1)
+        dv = np.moveaxis((y[1:1 + 2 * r:2] - y[2:2 + 2 * r:2]) / 2.0, 0, -1)
+        da = np.moveaxis(y[1 + 2 * r:] - base, 0, -1)
         return base, dq, dv, da, (q, qd[:n], qdd[:n])
 
     def _null_direction(self, q: np.ndarray) -> np.ndarray:

@@ -53,7 +53,8 @@ class ChainMotion:
 
 
 def _batch(chain: SerialChain, x, name: str) -> np.ndarray:
-    arr = np.asarray(x, dtype=float)
+    arr = np.asarray(x)
+    arr = arr if np.iscomplexobj(arr) else arr.astype(float)  # complex: complex-step derivatives
     if arr.shape[-1:] != (chain.dof,) or arr.ndim > 2:
         raise ValueError(f"{name} must have shape ({chain.dof},) or (N, {chain.dof}), got {arr.shape}")
     return arr.reshape(-1, chain.dof)
@@ -62,7 +63,8 @@ def _batch(chain: SerialChain, x, name: str) -> np.ndarray:
 def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
     """Forward recursion of positions, velocities and accelerations (§6.2).
 
-    ``qd``/``qdd`` default to zero. Units: rad or m per joint type. The
+    ``qd``/``qdd`` default to zero. Units: rad or m per joint type. Complex
+    inputs are carried through (complex-step differentiation). The
     transforms are chained joint by joint; the rate recursions are sums over
     the joints inboard of each frame, evaluated for all joints at once.
     """
@@ -73,18 +75,19 @@ def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
     theta = np.where(rev, q + dh[:, 3], dh[:, 3])
     d = np.where(rev, dh[:, 2], q + dh[:, 2])
     steps = dh_transform(dh[:, 0], dh[:, 1], d, theta)  # (N, m, 4, 4)
-    frames = np.empty((n, m + 1, 4, 4))
+    frames = np.empty((n, m + 1, 4, 4), dtype=q.dtype)
     frames[:, 0] = chain.base_transform
     for i in range(m):
         frames[:, i + 1] = frames[:, i] @ steps[:, i]
     rot = frames[:, :, :3, :3]
     org = frames[:, :, :3, 3]
     tool = matvec(rot[:, -1], chain.tool_transform[:3, 3])
-    zeros = np.zeros((n, m + 1, 3))
     if qd is None and qdd is None:
+        zeros = np.zeros((n, m + 1, 3), dtype=q.dtype)
         return ChainMotion(rot, org, zeros, zeros, zeros, zeros, tool)
     qd = np.zeros_like(q) if qd is None else _batch(chain, qd, "qd")
     qdd = np.zeros_like(q) if qdd is None else _batch(chain, qdd, "qdd")
+    zeros = np.zeros((n, m + 1, 3), dtype=np.result_type(q, qd, qdd))
     z = rot[:, :-1, :, 2]  # joint axes z_0 … z_{m−1}
     lever = org[:, 1:] - org[:, :-1]  # r_j = p_{j+1} − p_j
     pri = ~rev

@@ -152,7 +152,7 @@ class Resolver:
     def _velocities(self, jac: np.ndarray, v, qdr) -> np.ndarray:
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         qdr = np.asarray(qdr, dtype=float).reshape(jac.shape[0], -1)
-        qd = np.empty((jac.shape[0], self.chain.dof))
+        qd = np.empty((jac.shape[0], self.chain.dof), dtype=jac.dtype)
         qd[:, red] = qdr
         rhs = np.asarray(v, dtype=float).reshape(-1, TASK_DIM) - matvec_batch(jac[:, :, red], qdr)
         qd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
