@@ -2,21 +2,26 @@
 
 The redundant joints follow q_r(t) = q_r(0) + Φ(t) Θ, a clamped quintic
 B-spline whose control points are restricted (null space of the end
-conditions) so that q̇_r(0) = q̇_r(T) = 0 and, by default, q̈_r(0) = q̈_r(T) = 0.
-q_n comes from exact IK on the same path r(t), q̇_n and q̈_n from eqs. (19)–(20);
-as v(0) = v(T) = 0 (and v̇(0) = v̇(T) = 0 for the cycloid) the whole arm
-starts and ends at rest, and with zero end accelerations the base reaction
-itself starts and ends at zero.
+conditions) so that q̇_r(0) = q̇_r(T) = 0 and, with
+``global_zero_end_acceleration``, q̈_r(0) = q̈_r(T) = 0 too. q_n comes from
+exact IK on the same path r(t), q̇_n and q̈_n from eqs. (19)–(20); as
+v(0) = v(T) = 0 (and v̇(0) = v̇(T) = 0 for the cycloid) the whole arm starts
+and ends at rest, and with zero end accelerations the base reaction itself
+starts and ends at zero.
 
-J is the trapezoidal sum over the output grid, the same figure the plan
-summary reports. It is a sum of squares, so it is minimised by a
-trust-region Gauss–Newton method (``scipy.optimize.least_squares``) with an
-exact Jacobian: per sample, R depends on (q_r, q̇_r, q̈_r) only; it is affine
-in q̈_r and quadratic in q̇_r, so differences in those are exact, and ∂R/∂q_r
-comes from a complex step along the IK tangent (forward-mode accurate). The spline is
-refined (``global_intervals``, doubled) until J changes by less than
-``global_tolerance`` relative. Joint limits, when the unconstrained optimum
-violates them, are imposed as constraints at every sample (SLSQP).
+J is integrated by Gauss–Legendre quadrature on a partition at least twice
+as fine as the spline's, the same on every refinement level (the output
+grid is not used: a fine spline could alias between its samples). J is a
+sum of squares, minimised by trust-region Gauss–Newton
+(``scipy.optimize.least_squares``) with an exact Jacobian: per node, R
+depends on (q_r, q̇_r, q̈_r) only; it is affine in q̈_r and quadratic in
+q̇_r, so unit differences in those are exact, and ∂R/∂q_r is a complex step
+along the IK tangent. The spline is refined (``global_intervals``, doubled;
+knots even in the cycloid parameter p, so dense where the path changes
+fast) until J changes by less than ``global_tolerance`` relative. Joint
+limits, when the unconstrained optimum violates them, are constraints at
+every node (SLSQP), moved inwards by the overshoot until they also hold on
+the output grid.
 """
 
 from __future__ import annotations
