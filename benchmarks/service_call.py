@@ -23,6 +23,7 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 101))
 import rclpy  # noqa: E402
 from rclpy.context import Context  # noqa: E402
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor  # noqa: E402
+from rclpy.logging import LoggingSeverity  # noqa: E402
 
 from base_reaction_planner.planner_node import PlannerNode  # noqa: E402
 from base_reaction_planner_interfaces.srv import PlanPointToPoint  # noqa: E402
@@ -42,6 +43,7 @@ def main() -> int:
     rclpy.init(context=server_ctx)
     rclpy.init(context=client_ctx)
     node = PlannerNode(context=server_ctx, cli_args=["--ros-args", "--params-file", str(PARAMS)])
+    node.get_logger().set_level(LoggingSeverity.WARN)  # the table, not one log line per plan
     server = MultiThreadedExecutor(context=server_ctx)
     server.add_node(node)
     client_node = rclpy.create_node("service_call_bench", context=client_ctx)
