@@ -36,6 +36,7 @@ from scipy.optimize import least_squares, minimize
 
 from .cost import CostWeights
 from .errors import JointLimitViolation, PlanningError
+from .kinematics import chain_motion, jacobian_of_motion
 from .newton_euler import base_wrench
 from .plan import Plan, assemble
 from .problem import PlanningProblem
@@ -94,7 +95,6 @@ class PathEvaluator:
         self.resolver = problem.resolver()
         self.red = list(self.resolver.split.redundant)
         self.non = list(self.resolver.split.nonredundant)
-        self.q_guess = q_guess
         self.q_last: np.ndarray | None = q_guess
         self.evaluations = 0
 
@@ -158,8 +158,6 @@ class PathEvaluator:
         return base, dq, dv, da, (q, qd[:n], qdd[:n])
 
     def _null_direction(self, q: np.ndarray) -> np.ndarray:
-        from .kinematics import chain_motion, jacobian_of_motion  # noqa: PLC0415
-
         jac = jacobian_of_motion(self.chain, chain_motion(self.chain, q))
         return -np.linalg.solve(jac[:, :, self.non], jac[:, :, self.red])
 

@@ -55,7 +55,7 @@ class PlanSummary:
     total_impulse_moment: float  # Σ|−ΔL₀| over jumps [N m s]
     max_tracking_error: float  # max |r(t) − g(q)| over the samples [m]
     start_speed: float  # max |q̇_i| at t = 0
-    end_speed: float  # max |q̇_i| at t = T
+    end_speed: float  # max |q̇_i| of the last sample (for `report`: before its final stop, itself a jump)
     planning_time: float  # wall time [s]; for `combined` via plan_cases, with the force and moment plans it needs
     evaluations: int  # base-wrench evaluations spent planning
 

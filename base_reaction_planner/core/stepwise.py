@@ -29,8 +29,8 @@ from .path import StraightLinePath
 from .piecewise import Segment, sample_segments, shape_functions
 from .plan import Plan, StepRecord, assemble, jump_at
 from .problem import PlanningProblem
-from .redundancy import Resolver
 from .kinematics import chain_motion, jacobian_of_motion
+from .redundancy import Resolver
 
 
 class StepProblem:
@@ -40,7 +40,6 @@ class StepProblem:
                  t0: float, t1: float, q0: np.ndarray, degree: int):
         self.chain = problem.chain
         self.resolver = resolver
-        self.weights = weights
         self.t1 = t1
         self.red = list(resolver.split.redundant)
         self.non = list(resolver.split.nonredundant)
