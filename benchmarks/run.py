@@ -24,10 +24,10 @@ import time
 import numpy as np
 
 from base_reaction_planner.core import planner
-from base_reaction_planner.core.newton_euler import inverse_dynamics
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics
 from base_reaction_planner.core.plan import combined_from
 from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
-from base_reaction_planner.core.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
+from base_reaction_planner.core.model.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
                                                        nasa_4dof)
 
 STEPS = (0.1, 0.01, 0.001)

@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from base_reaction_planner.core.chain import PRISMATIC, REVOLUTE, Link, SerialChain
-from base_reaction_planner.core.dh import xyz_rpy_transform
+from base_reaction_planner.core.model.chain import PRISMATIC, REVOLUTE, Inertial, SerialChain
+from base_reaction_planner.core.model.dh import DHRow, dh_chain
+from base_reaction_planner.core.model.transforms import xyz_rpy_transform
 
 
 def _inertia(principal, rpy) -> np.ndarray:
@@ -50,29 +51,18 @@ BASE_TRANSFORM = xyz_rpy_transform((0.10, -0.20, 0.30), (0.20, -0.10, 0.30))
 TOOL_TRANSFORM = xyz_rpy_transform((0.05, 0.02, 0.10), (0.10, 0.20, -0.30))
 
 
+def seven_dof_rows() -> tuple[DHRow, ...]:
+    """The DH table of the 7-joint test arm (inertial parameters in DH frame i)."""
+    return tuple(
+        DHRow(name, kind, a, alpha, d, theta, Inertial(mass, com, _inertia(principal, axes)))
+        for name, kind, a, alpha, d, theta, mass, com, principal, axes in _LINKS
+    )
+
+
 def seven_dof_chain(gravity=(0.0, 0.0, 0.0)) -> SerialChain:
     """A 7-joint test arm, joint 4 prismatic.
 
-    Joints ``joint_1`` … ``joint_7``, base frame ``base_link``; ``gravity`` in m/s².
+    Joints ``joint_1`` … ``joint_7``, base frame ``base_link``; ``gravity`` in m/s²;
+    the tool frame is ``TOOL_TRANSFORM`` in DH frame 7.
     """
-    links = tuple(
-        Link(
-            name,
-            joint_type=kind,
-            a=a,
-            alpha=alpha,
-            d=d,
-            theta=theta,
-            mass=mass,
-            com=com,
-            inertia=_inertia(principal, axes),
-        )
-        for name, kind, a, alpha, d, theta, mass, com, principal, axes in _LINKS
-    )
-    return SerialChain(
-        links=links,
-        base_transform=BASE_TRANSFORM,
-        tool_transform=TOOL_TRANSFORM,
-        gravity=np.asarray(gravity, dtype=float),
-        base_frame="base_link",
-    )
+    return dh_chain(seven_dof_rows(), BASE_TRANSFORM, TOOL_TRANSFORM, gravity, "base_link")

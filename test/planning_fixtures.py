@@ -17,10 +17,10 @@ import functools
 import numpy as np
 from chains import seven_dof_chain
 
-from base_reaction_planner.core import kinematics as kin
-from base_reaction_planner.core import newton_euler as ne
+from base_reaction_planner.core.model import kinematics as kin
+from base_reaction_planner.core.model import newton_euler as ne
 from base_reaction_planner.core import planner
-from base_reaction_planner.core import reference_arm as ref
+from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
 
 # §8.1 of the report (and reference-arm.md): the example every method is run on.
@@ -58,9 +58,10 @@ def seven_problem(**settings) -> PlanningProblem:
                            redundant_joints=SEVEN_REDUNDANT, settings=PlannerSettings(**settings))
 
 
-def with_joint(chain, name: str, **changes):
-    """A copy of ``chain`` with link ``name`` changed (limits, say)."""
-    links = tuple(dataclasses.replace(link, **changes) if link.name == name else link for link in chain.links)
+def with_joint(chain, name: str, **limits):
+    """A copy of ``chain`` with the limits of joint ``name`` changed (``lower=…``, ``velocity=…``)."""
+    links = tuple(dataclasses.replace(link, limits=dataclasses.replace(link.limits, **limits))
+                  if link.name == name else link for link in chain.links)
     return dataclasses.replace(chain, links=links)
 
 

@@ -9,9 +9,9 @@ import pytest
 import yaml
 
 from base_reaction_planner.core import config
-from base_reaction_planner.core import kinematics as kin
-from base_reaction_planner.core import newton_euler as ne
-from base_reaction_planner.core import reference_arm as ref
+from base_reaction_planner.core.model import kinematics as kin
+from base_reaction_planner.core.model import newton_euler as ne
+from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.config import ConfigError
 from base_reaction_planner.core.problem import PlannerSettings
 

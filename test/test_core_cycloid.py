@@ -17,10 +17,10 @@ from planning_fixtures import (REPORT_DURATION, REPORT_GOAL, REPORT_MAX_ACCELERA
                                tracking_error)
 from scipy.optimize import minimize_scalar
 
-from base_reaction_planner.core import kinematics as kin
+from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core import planner
-from base_reaction_planner.core import reference_arm as ref
-from base_reaction_planner.core.cycloid import CycloidProfile
+from base_reaction_planner.core.model import reference_arm as ref
+from base_reaction_planner.core.path.cycloid import CycloidProfile
 from base_reaction_planner.core.problem import PlanningProblem
 
 T = REPORT_DURATION

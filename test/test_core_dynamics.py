@@ -13,7 +13,7 @@ What these tests prove:
   momentum (ours and Pinocchio's) along a smooth joint trajectory.
 * At rest under gravity the base carries the weight: F₀ = M g, N₀ = c × M g.
 
-Pinocchio model (built here from the chain's links, not from our code's frames):
+Pinocchio model (built here from the chain's DH table, not from our code's joint placements):
 our frame i = frame i−1 · Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i). Since Rz and Tz
 commute, frame i = frame i−1 · [Rz(θ₀_i) Tz(d₀_i)] · M(q_i) · [Tx(a_i) Rx(α_i)],
 with M = Rz(q) (revolute) or Tz(q) (prismatic) and θ₀, d₀ the constant parts.
@@ -27,14 +27,20 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from chains import seven_dof_chain
+from chains import BASE_TRANSFORM as SEVEN_BASE
+from chains import TOOL_TRANSFORM as SEVEN_TOOL
+from chains import seven_dof_chain, seven_dof_rows
 
-from base_reaction_planner.core import kinematics as kin
-from base_reaction_planner.core import newton_euler as ne
-from base_reaction_planner.core import reference_arm as ref
-from base_reaction_planner.core.chain import PRISMATIC, REVOLUTE
+from base_reaction_planner.core.model import kinematics as kin
+from base_reaction_planner.core.model import newton_euler as ne
+from base_reaction_planner.core.model import reference_arm as ref
+from base_reaction_planner.core.model.chain import PRISMATIC, REVOLUTE
 
 CHAINS = {"nasa_4dof": ref.nasa_4dof, "seven_dof": seven_dof_chain}
+# The DH tables the chains are built from: (rows, A₀, tool frame in DH frame m). The Pinocchio
+# model is built from these, not from the chain's own joint placements.
+DH_TABLES = {"nasa_4dof": (ref.dh_rows, ref.BASE_TRANSFORM, np.eye(4)),
+             "seven_dof": (seven_dof_rows, SEVEN_BASE, SEVEN_TOOL)}
 GRAVITIES = {"zero_g": (0.0, 0.0, 0.0), "tilted_g": (1.3, -2.1, -9.81)}
 
 
@@ -52,30 +58,32 @@ def _se3(rotation, translation):
     return pin.SE3(np.asarray(rotation, dtype=float), np.asarray(translation, dtype=float))
 
 
-def _constant_parts(link):
-    """(Rz(θ₀) Tz(d₀), Tx(a) Rx(α)) as pin.SE3."""
-    before = _se3(_rz(link.theta), [0.0, 0.0, link.d])
-    after = _se3(_rx(link.alpha), [link.a, 0.0, 0.0])
+def _constant_parts(row):
+    """(Rz(θ₀) Tz(d₀), Tx(a) Rx(α)) of a DH row as pin.SE3."""
+    before = _se3(_rz(row.theta), [0.0, 0.0, row.d])
+    after = _se3(_rx(row.alpha), [row.a, 0.0, 0.0])
     return before, after
 
 
-def pinocchio_model(chain):
-    """An independent Pinocchio model of ``chain``; returns (model, last_body_placement)."""
+def pinocchio_model(name, gravity=(0.0, 0.0, 0.0)):
+    """An independent Pinocchio model of the DH table ``name``; returns (model, tool placement in the last joint)."""
+    rows_of, base, tool = DH_TABLES[name]
     model = pin.Model()
     # pin.Motion(linear, angular); Pinocchio's default would be (0, 0, −9.81)
-    model.gravity = pin.Motion(np.asarray(chain.gravity, dtype=float), np.zeros(3))
+    model.gravity = pin.Motion(np.asarray(gravity, dtype=float), np.zeros(3))
     parent = 0
-    previous = pin.SE3(chain.base_transform[:3, :3].copy(), chain.base_transform[:3, 3].copy())
-    for link in chain.links:
-        before, after = _constant_parts(link)
-        joint = pin.JointModelRZ() if link.joint_type == REVOLUTE else pin.JointModelPZ()
-        assert link.joint_type in (REVOLUTE, PRISMATIC)
-        parent = model.addJoint(parent, joint, previous * before, link.name)
+    previous = pin.SE3(base[:3, :3].copy(), base[:3, 3].copy())
+    for row in rows_of():
+        before, after = _constant_parts(row)
+        joint = pin.JointModelRZ() if row.joint_type == REVOLUTE else pin.JointModelPZ()
+        assert row.joint_type in (REVOLUTE, PRISMATIC)
+        parent = model.addJoint(parent, joint, previous * before, row.name)
         rot = after.rotation
-        inertia = pin.Inertia(link.mass, after.act(link.com), rot @ link.inertia @ rot.T)
+        body = row.inertial
+        inertia = pin.Inertia(body.mass, after.act(body.com), rot @ body.inertia @ rot.T)
         model.appendBodyToJoint(parent, inertia, pin.SE3.Identity())
         previous = after
-    return model, previous
+    return model, previous * pin.SE3(tool[:3, :3].copy(), tool[:3, 3].copy())
 
 
 def random_states(chain, n, rng):
@@ -133,14 +141,13 @@ def test_force_act_moves_moment_to_world_origin():
 @pytest.mark.parametrize("name", sorted(CHAINS))
 def test_fk_matches_pinocchio_placements(name):
     chain = CHAINS[name]()
-    model, last_body = pinocchio_model(chain)
+    model, tool = pinocchio_model(name)
     data = model.createData()
-    tool = pin.SE3(chain.tool_transform[:3, :3].copy(), chain.tool_transform[:3, 3].copy())
     rng = np.random.default_rng(3001)
     q_all, qd_all, _ = random_states(chain, 25, rng)
     for q, qd in zip(q_all, qd_all):
         pin.forwardKinematics(model, data, q, qd)
-        pose = (data.oMi[model.njoints - 1] * last_body * tool).homogeneous
+        pose = (data.oMi[model.njoints - 1] * tool).homogeneous
         np.testing.assert_allclose(kin.end_effector_pose(chain, q), pose, rtol=0, atol=1e-12)
         mo = kin.chain_motion(chain, q, qd)
         for i in range(chain.dof):
@@ -161,7 +168,7 @@ def test_fk_matches_pinocchio_placements(name):
 @pytest.mark.parametrize("name", sorted(CHAINS))
 def test_inverse_dynamics_matches_pinocchio(name, gname):
     chain = CHAINS[name](gravity=GRAVITIES[gname])
-    model, _ = pinocchio_model(chain)
+    model, _ = pinocchio_model(name, chain.gravity)
     data = model.createData()
     rng = np.random.default_rng(3002)
     qs, qds, qdds = random_states(chain, 24, rng)
@@ -185,7 +192,7 @@ def test_inverse_dynamics_matches_pinocchio(name, gname):
 def test_gravity_matters_in_the_oracle(name):
     """Guard against a model whose gravity silently is Pinocchio's default or zero."""
     chain = CHAINS[name](gravity=GRAVITIES["tilted_g"])
-    model, _ = pinocchio_model(chain)
+    model, _ = pinocchio_model(name, chain.gravity)
     np.testing.assert_array_equal(model.gravity.linear, chain.gravity)
     np.testing.assert_array_equal(model.gravity.angular, np.zeros(3))
     q = 0.3 * np.ones(chain.dof)
@@ -200,7 +207,7 @@ def test_gravity_matters_in_the_oracle(name):
 @pytest.mark.parametrize("name", sorted(CHAINS))
 def test_momentum_matches_pinocchio(name):
     chain = CHAINS[name]()
-    model, _ = pinocchio_model(chain)
+    model, _ = pinocchio_model(name, chain.gravity)
     data = model.createData()
     rng = np.random.default_rng(3003)
     qs, qds, _ = random_states(chain, 20, rng)
@@ -220,7 +227,7 @@ def _centre_of_mass(chain, q):
     mo = kin.chain_motion(chain, q)
     total = np.zeros(3)
     for i, link in enumerate(chain.links):
-        total += link.mass * (mo.origins[0, i + 1] + mo.rotations[0, i + 1] @ link.com)
+        total += link.inertial.mass * (mo.origins[0, i + 1] + mo.rotations[0, i + 1] @ link.inertial.com)
     return total / chain.total_mass
 
 
@@ -230,9 +237,9 @@ def test_base_reaction_is_rate_of_momentum(name, gname):
     """F₀ = −dP/dt + M g, N₀ = −dL₀/dt + c × M g along q(t) = q + q̇t + ½q̈t²."""
     chain = CHAINS[name](gravity=GRAVITIES[gname])
     g = chain.gravity
-    model, _ = pinocchio_model(chain)
+    model, _ = pinocchio_model(name, chain.gravity)
     data = model.createData()
-    mass = sum(link.mass for link in chain.links)
+    mass = sum(row.inertial.mass for row in DH_TABLES[name][0]())
     assert mass > 0
     rng = np.random.default_rng(3004)
     h = 1e-5
@@ -255,9 +262,9 @@ def test_base_reaction_is_rate_of_momentum(name, gname):
 def test_static_base_carries_the_weight(name):
     g = np.array(GRAVITIES["tilted_g"])
     chain = CHAINS[name](gravity=g)
-    model, _ = pinocchio_model(chain)
+    model, _ = pinocchio_model(name, chain.gravity)
     data = model.createData()
-    mass = sum(link.mass for link in chain.links)
+    mass = sum(row.inertial.mass for row in DH_TABLES[name][0]())
     rng = np.random.default_rng(3005)
     qs, _, _ = random_states(chain, 20, rng)
     zero = np.zeros_like(qs)

@@ -15,8 +15,9 @@ import pytest
 from planning_fixtures import (REPORT_START, cost_of, report_plan, report_problem, seven_plan,
                                seven_problem, tracking_error, with_joint, wrench_mismatch)
 
-from base_reaction_planner.core import config, global_optimal, planner
-from base_reaction_planner.core import reference_arm as ref
+from base_reaction_planner.core import config, planner
+from base_reaction_planner.core.methods import global_optimal
+from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.cost import COST_CASES, FORCE, MOMENT
 from base_reaction_planner.core.errors import InvalidStartState, JointLimitViolation, PlanningError
 from base_reaction_planner.core.problem import PlanningProblem
@@ -174,7 +175,7 @@ def test_limits_that_do_not_bind_change_nothing():
     unconstrained = report_plan("global", "force")
     q1, qd1 = unconstrained.positions[:, 0], unconstrained.velocities[:, 0]
     plan = planner.plan(_limited_problem(lower=q1.min() - 0.01, upper=q1.max() + 0.01,
-                                         max_velocity=np.abs(qd1).max() + 0.01), "global", "force")
+                                         velocity=np.abs(qd1).max() + 0.01), "global", "force")
     assert _respects_limits(plan)
     assert cost_of(plan, FORCE) == pytest.approx(cost_of(unconstrained, FORCE), rel=1e-9)
 
@@ -194,7 +195,7 @@ def test_a_tight_position_limit_on_the_redundant_joint_is_respected():
 
 def test_a_velocity_limit_on_the_redundant_joint_is_respected():
     """|q̇₁| ≤ 0.03 rad/s (the unconstrained optimum peaks at ≈ 0.034 rad/s)."""
-    plan = planner.plan(_limited_problem(max_velocity=0.03), "global", "force")
+    plan = planner.plan(_limited_problem(velocity=0.03), "global", "force")
     assert _respects_limits(plan)
     assert np.max(np.abs(plan.velocities[:, 0])) >= 0.03 - 1e-3  # the limit binds
     assert np.max(np.abs(plan.velocities[[0, -1]])) <= 1e-12
@@ -210,7 +211,7 @@ def test_start_outside_the_limits_is_an_invalid_start_state():
 def test_an_unmeetable_velocity_limit_is_an_error_not_a_violating_plan():
     """joint_2 is not redundant; the line needs ≈ 0.43 rad/s of it with q₁ fixed, and moving q₁ cannot
     bring that below 0.05 rad/s."""
-    problem = _limited_problem("joint_2", max_velocity=0.05)
+    problem = _limited_problem("joint_2", velocity=0.05)
     with pytest.raises(JointLimitViolation):
         planner.plan(problem, "global", "force")
     with pytest.raises(PlanningError):

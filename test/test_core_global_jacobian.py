@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from base_reaction_planner.core import global_optimal as go
+from base_reaction_planner.core.methods import global_optimal as go
 from base_reaction_planner.core.cost import CostWeights
 from base_reaction_planner.core.problem import PlanningProblem
-from base_reaction_planner.core.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
+from base_reaction_planner.core.model.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
                                                        nasa_4dof)
-from base_reaction_planner.core.timing import knot_times
+from base_reaction_planner.core.path.timing import knot_times
 
 
 @pytest.fixture(scope="module")

@@ -23,9 +23,9 @@ import numpy as np
 import pytest
 from chains import seven_dof_chain
 
-from base_reaction_planner.core import kinematics as kin
-from base_reaction_planner.core import reference_arm as ref
-from base_reaction_planner.core.chain import PRISMATIC
+from base_reaction_planner.core.model import kinematics as kin
+from base_reaction_planner.core.model import reference_arm as ref
+from base_reaction_planner.core.model.chain import PRISMATIC
 
 L1, L2, L3 = 0.5, 1.0, 1.0  # reference-arm.md, independent of reference_arm.py
 
@@ -127,7 +127,9 @@ def test_reference_arm_parameters_match_design_doc():
     chain = ref.nasa_4dof()
     assert (ref.L1, ref.L2, ref.L3) == (L1, L2, L3)
     np.testing.assert_array_equal(chain.base_transform, printed_a_matrices(np.zeros(4))[0])
-    np.testing.assert_array_equal(chain.tool_transform, np.eye(4))
+    # E is the origin of DH frame 4 (no tool offset): the tool pose at q = 0 is the printed product
+    np.testing.assert_allclose(kin.end_effector_pose(chain, np.zeros(4)),
+                               np.linalg.multi_dot(printed_a_matrices(np.zeros(4))), atol=1e-15)
 
 
 def test_fk_matches_closed_form_a7():

@@ -13,8 +13,8 @@ import pytest
 from planning_fixtures import (REPORT_DURATION, REPORT_START, SAMPLE_PERIOD, cost_of, hermite_residuals,
                                report_cases, report_plan, report_problem, tracking_error, trapezoid, wrench_mismatch)
 
-from base_reaction_planner.core import kinematics as kin
-from base_reaction_planner.core import newton_euler as ne
+from base_reaction_planner.core.model import kinematics as kin
+from base_reaction_planner.core.model import newton_euler as ne
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import COST_CASES
 from base_reaction_planner.core.errors import InvalidRequest

@@ -15,9 +15,9 @@ import pytest
 from chains import seven_dof_chain
 from planning_fixtures import REPORT_GOAL, REPORT_START, SEVEN_OFFSET, SEVEN_REDUNDANT, SEVEN_START
 
-from base_reaction_planner.core import kinematics as kin
+from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core import planner
-from base_reaction_planner.core import reference_arm as ref
+from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.errors import PlanningError, SingularPath
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.redundancy import JointSplit, Resolver

@@ -36,7 +36,8 @@ def _forbidden(name: str, prefixes) -> bool:
 def test_importing_every_core_module_loads_no_ros_yaml_or_matplotlib():
     out = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True, timeout=120, check=True)
     report = json.loads(out.stdout.strip().splitlines()[-1])
-    expected = {f"base_reaction_planner.core.{p.stem}" for p in CORE_DIR.glob("*.py") if p.stem != "__init__"}
+    expected = {"base_reaction_planner.core." + ".".join(p.relative_to(CORE_DIR).with_suffix("").parts)
+                for p in CORE_DIR.rglob("*.py") if p.stem != "__init__"}
     assert expected <= set(report["imported"])  # walk_packages really found every module
     bad = [m for m in report["modules"] if _forbidden(m, FORBIDDEN_PREFIXES)]
     assert bad == []
@@ -73,14 +74,14 @@ def test_the_static_check_sees_lazy_and_module_level_imports():
 
 
 def test_core_sources_import_only_stdlib_numpy_scipy():
-    sources = sorted(CORE_DIR.glob("*.py"))
-    assert len(sources) > 10
+    sources = sorted(CORE_DIR.rglob("*.py"))
+    assert len(sources) > 20 and any(p.parent != CORE_DIR for p in sources)
     stdlib = set(sys.stdlib_module_names)
     problems = []
     for path in sources:
         tree = ast.parse(path.read_text(), filename=str(path))
         for name, module_level, line in _imports(tree):
-            where = f"{path.name}:{line} imports {name}"
+            where = f"{path.relative_to(CORE_DIR)}:{line} imports {name}"
             if _forbidden(name, ROS_PREFIXES) or name == "matplotlib":
                 problems.append(where)
             elif name in LAZY_ALLOWED:

@@ -358,7 +358,7 @@ def test_start_from_joint_states_matched_by_name(rig, params, srv):
 def _through_the_shoulder(params):
     """A goal whose straight line from FK(start) passes through the shoulder (arm folded: J_n singular)."""
     from base_reaction_planner.core import config
-    from base_reaction_planner.core.kinematics import forward_kinematics
+    from base_reaction_planner.core.model.kinematics import forward_kinematics
 
     chain = config.build_chain(params)
     start = forward_kinematics(chain, np.array(params['start_positions']))

@@ -13,10 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .chain import PRISMATIC, REVOLUTE, Link, SerialChain
+from .model.chain import PRISMATIC, REVOLUTE, Inertial, JointLimits, SerialChain
+from .model.dh import DHRow, dh_chain
 from .cost import COST_CASES
-from .cycloid import ROOTS
-from .dh import xyz_rpy_transform
+from .path.cycloid import ROOTS
+from .model.transforms import translation, xyz_rpy_transform
 from .planner import DEFAULT_METHOD, METHODS
 from .problem import STEP_SOLVERS, HookeJeevesOptions, PlannerSettings
 
@@ -213,16 +214,16 @@ def build_chain(params: dict) -> SerialChain:
     for key in ("robot.base_xyz", "robot.base_rpy", "robot.tool_xyz", "robot.gravity"):
         if len(params[key]) != 3:
             raise ConfigError(f"parameter {key!r} needs 3 values, got {len(params[key])}")
-    links = []
     try:
+        rows = []
         for i in range(m):
             ixx, ixy, ixz, iyy, iyz, izz = inertias[i]
-            links.append(Link(names[i], types[i], a[i], alpha[i], d[i], theta[i], masses[i], coms[i],
-                              np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]), low[i], high[i], vmax[i]))
-        tool = np.eye(4)
-        tool[:3, 3] = params["robot.tool_xyz"]
-        return SerialChain(tuple(links), xyz_rpy_transform(params["robot.base_xyz"], params["robot.base_rpy"]), tool,
-                           np.asarray(params["robot.gravity"]), params["robot.base_frame"])
+            owner = f"joint {names[i]!r}"
+            inertial = Inertial(masses[i], coms[i], np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]), owner)
+            limits = JointLimits(low[i], high[i], vmax[i], owner=owner)
+            rows.append(DHRow(names[i], types[i], a[i], alpha[i], d[i], theta[i], inertial, limits))
+        return dh_chain(rows, xyz_rpy_transform(params["robot.base_xyz"], params["robot.base_rpy"]),
+                        translation(params["robot.tool_xyz"]), params["robot.gravity"], params["robot.base_frame"])
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
 

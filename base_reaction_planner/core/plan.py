@@ -8,8 +8,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .cost import CostWeights, combined_weights
-from .kinematics import forward_kinematics
-from .newton_euler import inverse_dynamics, momentum
+from .model.kinematics import forward_kinematics
+from .model.newton_euler import inverse_dynamics, momentum
 from .problem import PlanningProblem
 
 

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from .baselines import plan_fixed, plan_pinv
+from .methods.baselines import plan_fixed, plan_pinv
 from .cost import COST_CASES, MOMENT, CostWeights, case_weights
 from .errors import InvalidRequest, JointLimitViolation
-from .global_optimal import plan_global
+from .methods.global_optimal import plan_global
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
-from .stepwise import plan_stepwise
+from .methods.stepwise import plan_stepwise
 
 METHODS = ("global", "local", "report", "fixed", "pinv")
 """Planning methods; see the README for what each does."""

@@ -6,11 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .chain import SerialChain
-from .cycloid import ROOTS, CycloidProfile
+from .model.chain import SerialChain
+from .path.cycloid import ROOTS, CycloidProfile
 from .errors import InvalidRequest, InvalidStartState
-from .kinematics import forward_kinematics
-from .path import StraightLinePath
+from .model.kinematics import forward_kinematics
+from .path.line import StraightLinePath
 from .redundancy import JointSplit, Resolver
 
 

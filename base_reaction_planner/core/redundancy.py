@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .chain import SerialChain
+from .model.chain import SerialChain
 from .errors import GoalUnreachable, InvalidRequest, SingularPath
-from .kinematics import chain_motion, jacobian_of_motion
+from .model.kinematics import chain_motion, jacobian_of_motion
 
 TASK_DIM = 3
 """n: the task is the end-effector position."""

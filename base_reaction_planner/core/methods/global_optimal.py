@@ -34,13 +34,13 @@ from scipy.interpolate import BSpline
 from scipy.linalg import null_space
 from scipy.optimize import least_squares, minimize
 
-from .cost import CostWeights
-from .errors import JointLimitViolation, PlanningError
-from .kinematics import chain_motion, jacobian_of_motion
-from .newton_euler import base_wrench
-from .plan import Plan, assemble
-from .problem import PlanningProblem
-from .timing import knot_times
+from ..cost import CostWeights
+from ..errors import JointLimitViolation, PlanningError
+from ..model.kinematics import chain_motion, jacobian_of_motion
+from ..model.newton_euler import base_wrench
+from ..plan import Plan, assemble
+from ..problem import PlanningProblem
+from ..path.timing import knot_times
 
 SPLINE_DEGREE = 5
 COMPLEX_STEP = 1e-30  # complex-step size for ∂/∂q_r [rad or m]

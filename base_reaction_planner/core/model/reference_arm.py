@@ -2,16 +2,17 @@
 
 The report gives the kinematics of NASA's 4-DOF traction-drive arm but no
 lengths, masses or inertias. The numbers here are **assumptions of this
-project**, fixed in ``shared/design/reference-arm.md`` so that every test,
-benchmark and plot speaks of the same arm.
+project** (docs/reference-arm.md), so that every test, benchmark and plot
+speaks of the same arm.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .chain import Link, SerialChain
-from .dh import xyz_rpy_transform
+from .chain import Inertial, SerialChain
+from .dh import DHRow, dh_chain
+from .transforms import xyz_rpy_transform
 
 L1, L2, L3 = 0.5, 1.0, 1.0
 """Link lengths l₁, l₂, l₃ [m] (assumed)."""
@@ -32,18 +33,21 @@ MAX_ACCELERATION = 2.0
 TIME_STEP = 0.1
 
 
+BASE_TRANSFORM = xyz_rpy_transform((L1, 0.0, 0.0), (0.0, 0.0, 0.0))
+"""A₀: frame 0 in the base frame, eq. (A.1)."""
+
+
+def dh_rows() -> tuple[DHRow, ...]:
+    """The DH table of eqs. (A.2)–(A.5) with the assumed inertial parameters (in DH frame i)."""
+    arm = Inertial(LINK_MASS, LINK_COM, LINK_INERTIA)
+    return (
+        DHRow("joint_1", a=0.0, alpha=-np.pi / 2),
+        DHRow("joint_2", a=L2, alpha=np.pi / 2, inertial=arm),
+        DHRow("joint_3", a=0.0, alpha=np.pi / 2),
+        DHRow("joint_4", a=L3, alpha=0.0, inertial=arm),
+    )
+
+
 def nasa_4dof(gravity=(0.0, 0.0, 0.0)) -> SerialChain:
     """The 4-DOF arm of eqs. (A.1)–(A.6): joints ``joint_1`` … ``joint_4``, base ``base_link``."""
-    arm = dict(mass=LINK_MASS, com=LINK_COM, inertia=LINK_INERTIA)
-    links = (
-        Link("joint_1", a=0.0, alpha=-np.pi / 2),
-        Link("joint_2", a=L2, alpha=np.pi / 2, **arm),
-        Link("joint_3", a=0.0, alpha=np.pi / 2),
-        Link("joint_4", a=L3, alpha=0.0, **arm),
-    )
-    return SerialChain(
-        links=links,
-        base_transform=xyz_rpy_transform((L1, 0.0, 0.0), (0.0, 0.0, 0.0)),
-        gravity=np.asarray(gravity, dtype=float),
-        base_frame="base_link",
-    )
+    return dh_chain(dh_rows(), base_transform=BASE_TRANSFORM, gravity=gravity, base_frame="base_link")

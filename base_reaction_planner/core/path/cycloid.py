@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .errors import InfeasibleTiming, InvalidRequest
+from ..errors import InfeasibleTiming, InvalidRequest
 from .timing import check_duration
 
 C_STAR = (np.sqrt(3.0) - 1.0) / 2.0

@@ -22,15 +22,15 @@ from math import comb
 
 import numpy as np
 
-from .cost import CostWeights
+from ..cost import CostWeights
 from .hooke_jeeves import hooke_jeeves
-from .newton_euler import base_wrench
-from .path import StraightLinePath
+from ..model.newton_euler import base_wrench
+from ..path.line import StraightLinePath
 from .piecewise import Segment, sample_segments, shape_functions
-from .plan import Plan, StepRecord, assemble, jump_at
-from .problem import PlanningProblem
-from .kinematics import chain_motion, jacobian_of_motion
-from .redundancy import Resolver
+from ..plan import Plan, StepRecord, assemble, jump_at
+from ..problem import PlanningProblem
+from ..model.kinematics import chain_motion, jacobian_of_motion
+from ..redundancy import Resolver
 
 
 class StepProblem:

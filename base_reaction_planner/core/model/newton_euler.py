@@ -3,8 +3,8 @@
 Forward recursion: :func:`kinematics.chain_motion`. Backward recursion here,
 with every force in the base frame and every moment about the base frame's
 origin, so that the wrench the base applies to body 1 is read off directly.
-The *base reaction* is the wrench the arm exerts **on** the base: its negative
-(reference-arm.md). Gravity is the chain's ``gravity`` vector [m/s²].
+The *base reaction* is the wrench the arm exerts **on** the base: its negative.
+Gravity is the chain's ``gravity`` vector [m/s²].
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ def inverse_dynamics(chain: SerialChain, q, qd, qdd) -> Dynamics:
     f = _suffix_sum(forces)
     n_o = _suffix_sum(cross(centres, forces) + moments)
     axes = mo.axes
-    about_joint = n_o - cross(mo.origins[:, :-1], f)
+    about_joint = n_o - cross(mo.joint_points, f)
     efforts = np.where(chain.is_revolute[None], np.sum(axes * about_joint, axis=2), np.sum(axes * f, axis=2))
     return Dynamics(base_force=-f[:, 0], base_moment=-n_o[:, 0], joint_efforts=efforts)
 

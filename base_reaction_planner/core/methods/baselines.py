@@ -11,11 +11,11 @@ import time
 
 import numpy as np
 
-from .cost import CostWeights
-from .errors import SingularPath
-from .kinematics import chain_motion, jacobian_dot, jacobian_of_motion
-from .plan import Plan, assemble
-from .problem import PlanningProblem
+from ..cost import CostWeights
+from ..errors import SingularPath
+from ..model.kinematics import chain_motion, jacobian_dot, jacobian_of_motion
+from ..plan import Plan, assemble
+from ..problem import PlanningProblem
 
 PINV_SUBSTEPS = 2
 """RK4 steps per output interval for the ``pinv`` redundant-joint integration."""

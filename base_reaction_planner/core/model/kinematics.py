@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .chain import SerialChain
-from .dh import dh_transform
+from .transforms import axis_rotations
 from .vectors import cross, matvec
 
 
@@ -20,9 +20,9 @@ from .vectors import cross, matvec
 class ChainMotion:
     """Frames and their motion along a batch of N joint states.
 
-    Index k = 0 … m of the second axis is frame k (frame 0 = after the base
-    transform). Velocities and accelerations are of the frame origins and the
-    frames' angular rates, all in the base frame.
+    Index k = 0 … m of the second axis of the frame arrays is body k's frame
+    (k = 0: frame 0, the base). Velocities and accelerations are of the frame
+    origins and the frames' angular rates; everything in the base frame.
     """
 
     rotations: np.ndarray  # (N, m+1, 3, 3)
@@ -31,12 +31,9 @@ class ChainMotion:
     omega_dot: np.ndarray  # (N, m+1, 3) [rad/s²]
     velocity: np.ndarray  # (N, m+1, 3) [m/s]
     acceleration: np.ndarray  # (N, m+1, 3) [m/s²]
-    tool_offset: np.ndarray  # (N, 3): E − origin of frame m [m]
-
-    @property
-    def axes(self) -> np.ndarray:
-        """Joint axes z_0 … z_{m−1}, shape (N, m, 3)."""
-        return self.rotations[:, :-1, :, 2]
+    axes: np.ndarray  # (N, m, 3) joint axes z_i (unit)
+    joint_points: np.ndarray  # (N, m, 3) joint frame origins: a point on each axis [m]
+    tool_offset: np.ndarray  # (N, 3): E − origin of body m's frame [m]
 
     @property
     def ee_position(self) -> np.ndarray:
@@ -64,48 +61,59 @@ def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
     """Forward recursion of positions, velocities and accelerations (§6.2).
 
     ``qd``/``qdd`` default to zero. Units: rad or m per joint type. Complex
-    inputs are carried through (complex-step differentiation). The
-    transforms are chained joint by joint; the rate recursions are sums over
-    the joints inboard of each frame, evaluated for all joints at once.
+    inputs are carried through (complex-step differentiation). The frames are
+    chained joint by joint (body i = body i−1 · placement_i · motion_i(q_i));
+    the rates are sums over the joints inboard of each body, for all joints
+    at once, with ω_{i−1}, ω̇_{i−1} of the parent body:
+
+    * ω_i = ω_{i−1} + z_i q̇_i,  ω̇_i = ω̇_{i−1} + z_i q̈_i + ω_{i−1} × z_i q̇_i (revolute);
+    * with L_i = o_i − o_{i−1}: v_i = v_{i−1} + ω_{i−1} × L_i (+ z_i q̇_i, prismatic),
+      a_i = a_{i−1} + ω̇_{i−1} × L_i + ω_{i−1} × (ω_{i−1} × L_i) (+ 2 ω_{i−1} × z_i q̇_i + z_i q̈_i).
     """
     q = _batch(chain, q, "q")
     n, m = q.shape
     rev = chain.is_revolute
-    dh = chain.dh_table
-    theta = np.where(rev, q + dh[:, 3], dh[:, 3])
-    d = np.where(rev, dh[:, 2], q + dh[:, 2])
-    steps = dh_transform(dh[:, 0], dh[:, 1], d, theta)  # (N, m, 4, 4)
-    frames = np.empty((n, m + 1, 4, 4), dtype=q.dtype)
-    frames[:, 0] = chain.base_transform
-    for i in range(m):
-        frames[:, i + 1] = frames[:, i] @ steps[:, i]
-    rot = frames[:, :, :3, :3]
-    org = frames[:, :, :3, 3]
+    rot = np.empty((n, m + 1, 3, 3), dtype=q.dtype)
+    org = np.empty((n, m + 1, 3), dtype=q.dtype)
+    axes = np.empty((n, m, 3), dtype=q.dtype)
+    points = np.empty((n, m, 3), dtype=q.dtype)
+    rot[:, 0] = chain.base_transform[:3, :3]
+    org[:, 0] = chain.base_transform[:3, 3]
+    for i, link in enumerate(chain.links):
+        joint_rot = rot[:, i] @ link.placement[:3, :3]
+        points[:, i] = org[:, i] + rot[:, i] @ link.placement[:3, 3]
+        axes[:, i] = joint_rot @ link.axis
+        if rev[i]:
+            rot[:, i + 1] = joint_rot @ axis_rotations(link.axis, q[:, i])
+            org[:, i + 1] = points[:, i]
+        else:
+            rot[:, i + 1] = joint_rot
+            org[:, i + 1] = points[:, i] + axes[:, i] * q[:, i, None]
     tool = matvec(rot[:, -1], chain.tool_transform[:3, 3])
     if qd is None and qdd is None:
         zeros = np.zeros((n, m + 1, 3), dtype=q.dtype)
-        return ChainMotion(rot, org, zeros, zeros, zeros, zeros, tool)
+        return ChainMotion(rot, org, zeros, zeros, zeros, zeros, axes, points, tool)
     qd = np.zeros_like(q) if qd is None else _batch(chain, qd, "qd")
     qdd = np.zeros_like(q) if qdd is None else _batch(chain, qdd, "qdd")
     zeros = np.zeros((n, m + 1, 3), dtype=np.result_type(q, qd, qdd))
-    z = rot[:, :-1, :, 2]  # joint axes z_0 … z_{m−1}
-    lever = org[:, 1:] - org[:, :-1]  # r_j = p_{j+1} − p_j
     pri = ~rev
-    zqd = z * qd[:, :, None]
-    zqdd = z * qdd[:, :, None]
+    zqd = axes * qd[:, :, None]
+    zqdd = axes * qdd[:, :, None]
     w = zeros.copy()
     w[:, 1:] = np.cumsum(zqd * rev[None, :, None], axis=1)
+    w_in = w[:, :-1]  # ω of each joint's parent body
     wd = zeros.copy()
-    wd[:, 1:] = np.cumsum((zqdd + cross(w[:, :-1], zqd)) * rev[None, :, None], axis=1)
-    w_out, wd_out = w[:, 1:], wd[:, 1:]  # ω, ω̇ of frame j+1 (= of frame j across a prismatic joint)
-    dv = cross(w_out, lever) + zqd * pri[None, :, None]
-    da = cross(wd_out, lever) + cross(w_out, cross(w_out, lever))
-    da += (2.0 * cross(w_out, zqd) + zqdd) * pri[None, :, None]
+    wd[:, 1:] = np.cumsum((zqdd + cross(w_in, zqd)) * rev[None, :, None], axis=1)
+    wd_in = wd[:, :-1]
+    lever = org[:, 1:] - org[:, :-1]
+    dv = cross(w_in, lever) + zqd * pri[None, :, None]
+    da = cross(wd_in, lever) + cross(w_in, cross(w_in, lever))
+    da += (2.0 * cross(w_in, zqd) + zqdd) * pri[None, :, None]
     v = zeros.copy()
     v[:, 1:] = np.cumsum(dv, axis=1)
     a = zeros.copy()
     a[:, 1:] = np.cumsum(da, axis=1)
-    return ChainMotion(rot, org, w, wd, v, a, tool)
+    return ChainMotion(rot, org, w, wd, v, a, axes, points, tool)
 
 
 def _squeeze(x: np.ndarray, single: bool) -> np.ndarray:
@@ -132,7 +140,7 @@ def end_effector_pose(chain: SerialChain, q) -> np.ndarray:
 def jacobian_of_motion(chain: SerialChain, mo: ChainMotion) -> np.ndarray:
     """J, shape (N, 3, m), from an already computed :class:`ChainMotion`."""
     z = mo.axes
-    lever = mo.ee_position[:, None, :] - mo.origins[:, :-1]
+    lever = mo.ee_position[:, None, :] - mo.joint_points
     jac = np.where(chain.is_revolute[None, :, None], cross(z, lever), z)
     return np.swapaxes(jac, 1, 2)
 
@@ -148,9 +156,9 @@ def jacobian_dot(chain: SerialChain, q, qd) -> np.ndarray:
     single = np.ndim(q) == 1
     mo = chain_motion(chain, q, qd)
     z = mo.axes
-    zdot = cross(mo.omega[:, :-1], z)
-    lever = mo.ee_position[:, None, :] - mo.origins[:, :-1]
-    lever_dot = mo.ee_velocity[:, None, :] - mo.velocity[:, :-1]
+    zdot = cross(mo.omega[:, :-1], z)  # the axis turns with the parent body
+    lever = mo.ee_position[:, None, :] - mo.joint_points
+    lever_dot = mo.ee_velocity[:, None, :] - mo.velocity[:, 1:]  # a revolute joint's point moves with its body
     rev = cross(zdot, lever) + cross(z, lever_dot)
     jd = np.where(chain.is_revolute[None, :, None], rev, zdot)
     return _squeeze(np.swapaxes(jd, 1, 2), single)

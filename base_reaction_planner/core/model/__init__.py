@@ -1,0 +1,1 @@
+"""The arm: chain model (joints, bodies, limits), its builders (DH, URDF), kinematics and dynamics."""
