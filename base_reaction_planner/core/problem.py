@@ -11,6 +11,7 @@ from .path.cycloid import ROOTS, CycloidProfile
 from .errors import InvalidRequest, InvalidStartState
 from .model.kinematics import forward_kinematics
 from .path.line import StraightLinePath
+from .path.timing import TimingLaw
 from .redundancy import JointSplit, Resolver
 
 
@@ -78,6 +79,7 @@ class PlanningProblem:
     max_acceleration: float  # |v̇|max [m/s²]
     redundant_joints: tuple[str, ...] = ("joint_1",)
     settings: PlannerSettings = field(default_factory=PlannerSettings)
+    timing_law: TimingLaw | None = None  # s(t) along the line; None: the report's cycloid from the settings
 
     def __post_init__(self) -> None:
         q0 = np.asarray(self.start_positions, dtype=float)
@@ -113,11 +115,16 @@ class PlanningProblem:
         return forward_kinematics(self.chain, self.start_positions)
 
     def path(self) -> StraightLinePath:
-        """The cycloid-timed straight line of §5."""
+        """The straight line of §5 under ``timing_law``, by default the cycloid (eqs. 3–8)."""
         start = self.start_point
         distance = float(np.linalg.norm(self.goal - start))
-        profile = CycloidProfile.solve(self.duration, distance, self.max_acceleration, self.settings.cycloid_root)
-        return StraightLinePath(start, self.goal, profile)
+        law = self.timing_law
+        if law is None:
+            law = CycloidProfile.solve(self.duration, distance, self.max_acceleration, self.settings.cycloid_root)
+        elif abs(law.distance - distance) > 1e-12 * max(1.0, distance) or law.duration != self.duration:
+            raise InvalidRequest(f"timing law covers {law.distance:g} m in {law.duration:g} s, the problem "
+                                 f"{distance:g} m in {self.duration:g} s")
+        return StraightLinePath(start, self.goal, law)
 
     def split(self) -> JointSplit:
         return JointSplit.from_names(self.chain, self.redundant_joints)
