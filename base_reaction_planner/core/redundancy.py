@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model.chain import SerialChain
-from .errors import GoalUnreachable, InvalidRequest, SingularPath
-from .model.kinematics import chain_motion, jacobian_of_motion
+from .errors import GoalUnreachable, InvalidRequest, PlanningError, SingularPath
+from .model.kinematics import ChainFrames, ChainMotion, chain_frames, chain_motion, chain_rates, jacobian_of_motion
 
 TASK_DIM = 3
 """n: the task is the end-effector position."""
@@ -56,6 +56,10 @@ class JointSplit:
         return cls(red, non)
 
 
+TRACK_COARSE_POINTS = 24
+""":meth:`Resolver.track` continues sequentially over about this many samples, then solves all at once."""
+
+
 @dataclass(frozen=True)
 class Resolver:
     """Completes joint motion from the redundant joints' motion along a path."""
@@ -76,8 +80,8 @@ class Resolver:
                 f"{self.max_condition:.3g}) at q = {np.array2string(q[k], precision=5)}"
             )
 
-    def _solve(self, t, targets, qr, qn_guess) -> tuple[np.ndarray, np.ndarray]:
-        """(q, J at q): batch Newton on eq. (18), then the singularity check at the solution."""
+    def solve(self, t, targets, qr, qn_guess) -> tuple[np.ndarray, ChainFrames, np.ndarray]:
+        """(q, its frames, J at q): batch Newton on eq. (18), then the singularity check at the solution."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
         red, non = list(self.split.redundant), list(self.split.nonredundant)
@@ -85,13 +89,13 @@ class Resolver:
         q[:, red] = np.asarray(qr, dtype=float).reshape(-1, len(red))
         q[:, non] = np.asarray(qn_guess, dtype=float).reshape(-1, len(non))
         for _ in range(self.max_iterations + 1):
-            mo = chain_motion(self.chain, q)
-            residual = targets - mo.ee_position
+            frames = chain_frames(self.chain, q)
+            residual = targets - frames.ee_position
             err = np.linalg.norm(residual, axis=1)
-            jac = jacobian_of_motion(self.chain, mo)
+            jac = jacobian_of_motion(self.chain, frames)
             if np.all(err <= self.tolerance):
                 self._check_condition(jac[:, :, non], t, q)
-                return q, jac
+                return q, frames, jac
             try:
                 q[:, non] += np.linalg.solve(jac[:, :, non], residual[:, :, None])[:, :, 0]
             except np.linalg.LinAlgError:
@@ -112,56 +116,105 @@ class Resolver:
         :class:`SingularPath` where cond(J_n) exceeds ``max_condition`` and
         :class:`GoalUnreachable` where Newton does not converge.
         """
-        return self._solve(t, targets, qr, qn_guess)[0]
+        return self.solve(t, targets, qr, qn_guess)[0]
 
     def complete(self, t, r, v, vdot, qr, qdr, qddr, qn_guess) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) on the path from the redundant joints' motion: IK, eq. (19), eq. (20)."""
-        q, jac = self._solve(t, r, qr, qn_guess)
-        qd = self._velocities(jac, v, qdr)
-        return q, qd, self.accelerations(q, qd, vdot, qddr)
+        q, frames, jac = self.solve(t, r, qr, qn_guess)
+        qd, qdd, _ = self.rates(frames, jac, v, vdot, qdr, qddr)
+        return q, qd, qdd
 
     def track(self, t, targets, qr, q_start) -> np.ndarray:
-        """q along a sampled path, sample by sample from ``q_start`` (continuation).
+        """q along a sampled path from ``q_start``, on q_start's IK branch (continuation).
 
-        Each sample starts Newton from the previous solution plus the
-        first-order step of eq. (22), which keeps the IK branch of q_start.
+        Sequential continuation (:meth:`track_sequential`) over about
+        :data:`TRACK_COARSE_POINTS` of the samples, then one batch Newton
+        solve of all samples from the interpolated coarse solution. If that
+        leaves the branch (a step between samples larger than the joint
+        speeds of eq. (19) allow) or fails, every sample is continued in turn.
         """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
+        qr = np.asarray(qr, dtype=float).reshape(targets.shape[0], -1)
+        n = t.size
+        stride = max(1, n // TRACK_COARSE_POINTS)
+        if stride == 1:
+            return self.track_sequential(t, targets, qr, q_start)
+        coarse = np.unique(np.append(np.arange(0, n, stride), n - 1))
+        q_coarse = self.track_sequential(t[coarse], targets[coarse], qr[coarse], q_start)
+        non = list(self.split.nonredundant)
+        guess = np.column_stack([np.interp(t, t[coarse], q_coarse[:, j]) for j in non])
+        try:
+            q, _, jac = self.solve(t, targets, qr, guess)
+        except PlanningError:
+            return self.track_sequential(t, targets, qr, q_start)
+        if not self._continuous(q, jac, targets):
+            return self.track_sequential(t, targets, qr, q_start)
+        return q
+
+    def _continuous(self, q: np.ndarray, jac: np.ndarray, targets: np.ndarray) -> bool:
+        """No jump between samples: each step of q_n within 3× what the rates of eq. (19) at its ends explain."""
+        red, non = list(self.split.redundant), list(self.split.nonredundant)
+        dr = np.diff(targets, axis=0)
+        dqr = np.diff(q[:, red], axis=0)
+        steps = []
+        for k in (slice(None, -1), slice(1, None)):  # the first-order step from either end
+            rhs = dr - matvec_batch(jac[k][:, :, red], dqr)
+            steps.append(np.linalg.solve(jac[k][:, :, non], rhs[:, :, None])[:, :, 0])
+        bound = 3.0 * np.maximum(np.abs(steps[0]), np.abs(steps[1])) + 100.0 * self.tolerance + 1e-9
+        return bool(np.all(np.abs(np.diff(q[:, non], axis=0)) <= bound))
+
+    def track_sequential(self, t, targets, qr, q_start) -> np.ndarray:
+        """q sample by sample from ``q_start``: each sample's Newton starts from the previous solution
+        plus the first-order step of eq. (22), which keeps the IK branch of q_start."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
         qr = np.asarray(qr, dtype=float).reshape(targets.shape[0], -1)
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         out = np.empty((targets.shape[0], self.chain.dof))
         prev = np.asarray(q_start, dtype=float).copy()
-        mo = chain_motion(self.chain, prev)
-        jac = jacobian_of_motion(self.chain, mo)[0]
+        frames = chain_frames(self.chain, prev)
+        jac = jacobian_of_motion(self.chain, frames)[0]
         for k in range(targets.shape[0]):
             jn = jac[:, non]
             dqr = qr[k] - prev[red]
-            dr = targets[k] - mo.ee_position[0]
+            dr = targets[k] - frames.ee_position[0]
             try:
                 guess = prev[non] + np.linalg.solve(jn, dr - jac[:, red] @ dqr)
             except np.linalg.LinAlgError:
                 self._check_condition(jn[None], t[k : k + 1], prev[None])
                 raise
-            q, jacs = self._solve(t[k : k + 1], targets[k], qr[k], guess)
+            q, frames, jacs = self.solve(t[k : k + 1], targets[k], qr[k], guess)
             prev, jac = q[0], jacs[0]
-            mo = chain_motion(self.chain, prev)
             out[k] = prev
         return out
 
     def _velocities(self, jac: np.ndarray, v, qdr) -> np.ndarray:
         red, non = list(self.split.redundant), list(self.split.nonredundant)
-        qdr = np.asarray(qdr, dtype=float).reshape(jac.shape[0], -1)
-        qd = np.empty((jac.shape[0], self.chain.dof), dtype=jac.dtype)
+        qdr = np.asarray(qdr).reshape(jac.shape[0], -1)
+        qd = np.empty((jac.shape[0], self.chain.dof), dtype=np.result_type(jac, qdr))
         qd[:, red] = qdr
         rhs = np.asarray(v, dtype=float).reshape(-1, TASK_DIM) - matvec_batch(jac[:, :, red], qdr)
         qd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
         return qd
 
+    def rates(self, frames: ChainFrames, jac: np.ndarray, v, vdot, qdr, qddr
+              ) -> tuple[np.ndarray, np.ndarray, ChainMotion]:
+        """(q̇, q̈, the chain's motion) at given frames and J: eq. (19), then eq. (20) with J̇ q̇ from the recursion."""
+        red, non = list(self.split.redundant), list(self.split.nonredundant)
+        qd = self._velocities(jac, v, qdr)
+        bias = chain_rates(self.chain, frames, qd).ee_acceleration  # J̇ q̇
+        qddr = np.asarray(qddr).reshape(jac.shape[0], -1)
+        qdd = np.empty(qd.shape, dtype=np.result_type(qd, qddr))
+        qdd[:, red] = qddr
+        rhs = np.asarray(vdot, dtype=float).reshape(-1, TASK_DIM) - bias - matvec_batch(jac[:, :, red], qddr)
+        qdd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
+        return qd, qdd, chain_rates(self.chain, frames, qd, qdd)
+
     def velocities(self, q, v, qdr) -> np.ndarray:
         """q̇ (N, m) from eq. (19): q̇_n = J_n⁻¹ (v − J_r q̇_r)."""
         q = np.atleast_2d(q)
-        return self._velocities(jacobian_of_motion(self.chain, chain_motion(self.chain, q)), v, qdr)
+        return self._velocities(jacobian_of_motion(self.chain, chain_frames(self.chain, q)), v, qdr)
 
     def accelerations(self, q, qd, vdot, qddr) -> np.ndarray:
         """q̈ (N, m) from eq. (20) (corrected): q̈_n = J_n⁻¹ (v̇ − J̇ q̇ − J_r q̈_r)."""
@@ -169,8 +222,8 @@ class Resolver:
         q, qd = np.atleast_2d(q), np.atleast_2d(qd)
         mo = chain_motion(self.chain, q, qd)
         jac = jacobian_of_motion(self.chain, mo)
-        qddr = np.asarray(qddr, dtype=float).reshape(q.shape[0], -1)
-        qdd = np.empty_like(q)
+        qddr = np.asarray(qddr).reshape(q.shape[0], -1)
+        qdd = np.empty(np.broadcast_shapes(q.shape, qd.shape), dtype=np.result_type(q, qd, qddr))
         qdd[:, red] = qddr
         rhs = (
             np.asarray(vdot, dtype=float).reshape(-1, TASK_DIM)

@@ -213,6 +213,11 @@ class SerialChain:
         return self._limit("effort")
 
     @cached_property
+    def dynamic_bodies(self) -> np.ndarray:
+        """Indices (0 … m−1) of the bodies with mass or inertia: the only ones that load the base."""
+        return np.flatnonzero((self.masses > 0.0) | np.any(self.inertias != 0.0, axis=(1, 2)))
+
+    @cached_property
     def total_mass(self) -> float:
         return float(self.masses.sum())
 

@@ -12,25 +12,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from .chain import SerialChain
-from .transforms import axis_rotations
 from .vectors import cross, matvec
 
 
 @dataclass(frozen=True)
-class ChainMotion:
-    """Frames and their motion along a batch of N joint states.
+class ChainFrames:
+    """Body frames and joint axes along a batch of N configurations (the position level).
 
-    Index k = 0 … m of the second axis of the frame arrays is body k's frame
-    (k = 0: frame 0, the base). Velocities and accelerations are of the frame
-    origins and the frames' angular rates; everything in the base frame.
+    Index k = 0 … m of the second axis of ``rotations``/``origins`` is body
+    k's frame (k = 0: frame 0, the base); everything in the base frame.
     """
 
     rotations: np.ndarray  # (N, m+1, 3, 3)
     origins: np.ndarray  # (N, m+1, 3) [m]
-    omega: np.ndarray  # (N, m+1, 3) [rad/s]
-    omega_dot: np.ndarray  # (N, m+1, 3) [rad/s²]
-    velocity: np.ndarray  # (N, m+1, 3) [m/s]
-    acceleration: np.ndarray  # (N, m+1, 3) [m/s²]
     axes: np.ndarray  # (N, m, 3) joint axes z_i (unit)
     joint_points: np.ndarray  # (N, m, 3) joint frame origins: a point on each axis [m]
     tool_offset: np.ndarray  # (N, 3): E − origin of body m's frame [m]
@@ -38,6 +32,23 @@ class ChainMotion:
     @property
     def ee_position(self) -> np.ndarray:
         return self.origins[:, -1] + self.tool_offset
+
+    def tile(self, count: int) -> "ChainFrames":
+        """The same frames repeated ``count`` times along the batch axis (for several rate sets)."""
+        if count == 1:
+            return self
+        return ChainFrames(*(np.tile(x, (count,) + (1,) * (x.ndim - 1)) for x in
+                             (self.rotations, self.origins, self.axes, self.joint_points, self.tool_offset)))
+
+
+@dataclass(frozen=True)
+class ChainMotion(ChainFrames):
+    """Frames plus the velocities and accelerations of the frame origins and the frames' angular rates."""
+
+    omega: np.ndarray = None  # (N, m+1, 3) [rad/s]
+    omega_dot: np.ndarray = None  # (N, m+1, 3) [rad/s²]
+    velocity: np.ndarray = None  # (N, m+1, 3) [m/s]
+    acceleration: np.ndarray = None  # (N, m+1, 3) [m/s²]
 
     @property
     def ee_velocity(self) -> np.ndarray:
@@ -57,18 +68,11 @@ def _batch(chain: SerialChain, x, name: str) -> np.ndarray:
     return arr.reshape(-1, chain.dof)
 
 
-def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
-    """Forward recursion of positions, velocities and accelerations (§6.2).
+def chain_frames(chain: SerialChain, q) -> ChainFrames:
+    """Body frames for configurations q, (m,) or (N, m): body i = body i−1 · placement_i · motion_i(q_i).
 
-    ``qd``/``qdd`` default to zero. Units: rad or m per joint type. Complex
-    inputs are carried through (complex-step differentiation). The frames are
-    chained joint by joint (body i = body i−1 · placement_i · motion_i(q_i));
-    the rates are sums over the joints inboard of each body, for all joints
-    at once, with ω_{i−1}, ω̇_{i−1} of the parent body:
-
-    * ω_i = ω_{i−1} + z_i q̇_i,  ω̇_i = ω̇_{i−1} + z_i q̈_i + ω_{i−1} × z_i q̇_i (revolute);
-    * with L_i = o_i − o_{i−1}: v_i = v_{i−1} + ω_{i−1} × L_i (+ z_i q̇_i, prismatic),
-      a_i = a_{i−1} + ω̇_{i−1} × L_i + ω_{i−1} × (ω_{i−1} × L_i) (+ 2 ω_{i−1} × z_i q̇_i + z_i q̈_i).
+    Units: rad or m per joint type. Complex inputs are carried through
+    (complex-step differentiation).
     """
     q = _batch(chain, q, "q")
     n, m = q.shape
@@ -84,36 +88,65 @@ def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
         points[:, i] = org[:, i] + rot[:, i] @ link.placement[:3, 3]
         axes[:, i] = joint_rot @ link.axis
         if rev[i]:
-            rot[:, i + 1] = joint_rot @ axis_rotations(link.axis, q[:, i])
+            # R·Rot(k, q) = R + sin q · R K + (1 − cos q) · R K² (Rodrigues), K = [k]×
+            skew, skew2 = _axis_skews(link.axis)
+            s, c = np.sin(q[:, i])[:, None, None], np.cos(q[:, i])[:, None, None]
+            rot[:, i + 1] = joint_rot + s * (joint_rot @ skew) + (1.0 - c) * (joint_rot @ skew2)
             org[:, i + 1] = points[:, i]
         else:
             rot[:, i + 1] = joint_rot
             org[:, i + 1] = points[:, i] + axes[:, i] * q[:, i, None]
     tool = matvec(rot[:, -1], chain.tool_transform[:3, 3])
-    if qd is None and qdd is None:
-        zeros = np.zeros((n, m + 1, 3), dtype=q.dtype)
-        return ChainMotion(rot, org, zeros, zeros, zeros, zeros, axes, points, tool)
-    qd = np.zeros_like(q) if qd is None else _batch(chain, qd, "qd")
-    qdd = np.zeros_like(q) if qdd is None else _batch(chain, qdd, "qdd")
-    zeros = np.zeros((n, m + 1, 3), dtype=np.result_type(q, qd, qdd))
+    return ChainFrames(rot, org, axes, points, tool)
+
+
+def _axis_skews(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return k, k @ k
+
+
+def chain_rates(chain: SerialChain, frames: ChainFrames, qd=None, qdd=None) -> ChainMotion:
+    """Velocities and accelerations of every body for given frames (§6.2), N rate sets for N frames.
+
+    ``qd``/``qdd`` default to zero. The rates are sums over the joints
+    inboard of each body, for all joints at once, with ω_{i−1}, ω̇_{i−1} of
+    the parent body:
+
+    * ω_i = ω_{i−1} + z_i q̇_i,  ω̇_i = ω̇_{i−1} + z_i q̈_i + ω_{i−1} × z_i q̇_i (revolute);
+    * with L_i = o_i − o_{i−1}: v_i = v_{i−1} + ω_{i−1} × L_i (+ z_i q̇_i, prismatic),
+      a_i = a_{i−1} + ω̇_{i−1} × L_i + ω_{i−1} × (ω_{i−1} × L_i) (+ 2 ω_{i−1} × z_i q̇_i + z_i q̈_i).
+    """
+    axes, org = frames.axes, frames.origins
+    n, m = axes.shape[:2]
+    qd = np.zeros((n, m), dtype=axes.dtype) if qd is None else _batch(chain, qd, "qd")
+    qdd = np.zeros_like(qd) if qdd is None else _batch(chain, qdd, "qdd")
+    if qd.shape[0] != n or qdd.shape[0] != n:
+        raise ValueError(f"{n} frames but {qd.shape[0]} velocity and {qdd.shape[0]} acceleration sets")
+    rev = chain.is_revolute[None, :, None]
     pri = ~rev
+    zeros = np.zeros((n, m + 1, 3), dtype=np.result_type(axes, qd, qdd))
     zqd = axes * qd[:, :, None]
     zqdd = axes * qdd[:, :, None]
     w = zeros.copy()
-    w[:, 1:] = np.cumsum(zqd * rev[None, :, None], axis=1)
+    w[:, 1:] = np.cumsum(zqd * rev, axis=1)
     w_in = w[:, :-1]  # ω of each joint's parent body
     wd = zeros.copy()
-    wd[:, 1:] = np.cumsum((zqdd + cross(w_in, zqd)) * rev[None, :, None], axis=1)
+    wd[:, 1:] = np.cumsum((zqdd + cross(w_in, zqd)) * rev, axis=1)
     wd_in = wd[:, :-1]
     lever = org[:, 1:] - org[:, :-1]
-    dv = cross(w_in, lever) + zqd * pri[None, :, None]
+    dv = cross(w_in, lever) + zqd * pri
     da = cross(wd_in, lever) + cross(w_in, cross(w_in, lever))
-    da += (2.0 * cross(w_in, zqd) + zqdd) * pri[None, :, None]
+    da += (2.0 * cross(w_in, zqd) + zqdd) * pri
     v = zeros.copy()
     v[:, 1:] = np.cumsum(dv, axis=1)
     a = zeros.copy()
     a[:, 1:] = np.cumsum(da, axis=1)
-    return ChainMotion(rot, org, w, wd, v, a, axes, points, tool)
+    return ChainMotion(frames.rotations, org, axes, frames.joint_points, frames.tool_offset, w, wd, v, a)
+
+
+def chain_motion(chain: SerialChain, q, qd=None, qdd=None) -> ChainMotion:
+    """Frames, velocities and accelerations for states (q, q̇, q̈): :func:`chain_frames` then :func:`chain_rates`."""
+    return chain_rates(chain, chain_frames(chain, q), qd, qdd)
 
 
 def _squeeze(x: np.ndarray, single: bool) -> np.ndarray:
@@ -123,13 +156,13 @@ def _squeeze(x: np.ndarray, single: bool) -> np.ndarray:
 def forward_kinematics(chain: SerialChain, q) -> np.ndarray:
     """End-effector position g(q) in the base frame [m], eq. (2)."""
     single = np.ndim(q) == 1
-    return _squeeze(chain_motion(chain, q).ee_position, single)
+    return _squeeze(chain_frames(chain, q).ee_position, single)
 
 
 def end_effector_pose(chain: SerialChain, q) -> np.ndarray:
     """Homogeneous transform of the tool frame in the base frame, eq. (A.7)."""
     single = np.ndim(q) == 1
-    mo = chain_motion(chain, q)
+    mo = chain_frames(chain, q)
     out = np.zeros((mo.origins.shape[0], 4, 4))
     out[:, :3, :3] = mo.rotations[:, -1] @ chain.tool_transform[:3, :3]
     out[:, :3, 3] = mo.ee_position
@@ -137,8 +170,8 @@ def end_effector_pose(chain: SerialChain, q) -> np.ndarray:
     return _squeeze(out, single)
 
 
-def jacobian_of_motion(chain: SerialChain, mo: ChainMotion) -> np.ndarray:
-    """J, shape (N, 3, m), from an already computed :class:`ChainMotion`."""
+def jacobian_of_motion(chain: SerialChain, mo: ChainFrames) -> np.ndarray:
+    """J, shape (N, 3, m), from already computed :class:`ChainFrames` (or a :class:`ChainMotion`)."""
     z = mo.axes
     lever = mo.ee_position[:, None, :] - mo.joint_points
     jac = np.where(chain.is_revolute[None, :, None], cross(z, lever), z)
@@ -148,7 +181,7 @@ def jacobian_of_motion(chain: SerialChain, mo: ChainMotion) -> np.ndarray:
 def jacobian(chain: SerialChain, q) -> np.ndarray:
     """Positional Jacobian J(q) = ∂g/∂q, shape (3, m) or (N, 3, m), eq. (10)."""
     single = np.ndim(q) == 1
-    return _squeeze(jacobian_of_motion(chain, chain_motion(chain, q)), single)
+    return _squeeze(jacobian_of_motion(chain, chain_frames(chain, q)), single)
 
 
 def jacobian_dot(chain: SerialChain, q, qd) -> np.ndarray:

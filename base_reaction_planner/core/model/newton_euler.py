@@ -27,18 +27,23 @@ class Dynamics:
     joint_efforts: np.ndarray  # (N, m) τ [N m] or [N]
 
 
-def _body_terms(chain: SerialChain, mo: ChainMotion):
-    """Per body i (frame i): COM c_i, its velocity, F_i = m(a_c − g), moment N_i about the COM, I_i ω_i."""
-    rot = mo.rotations[:, 1:]
-    w, wd = mo.omega[:, 1:], mo.omega_dot[:, 1:]
-    s = matvec(rot, chain.centres_of_mass[None])
-    centres = mo.origins[:, 1:] + s
-    velocity = mo.velocity[:, 1:] + cross(w, s)
-    acc = mo.acceleration[:, 1:] + cross(wd, s) + cross(w, cross(w, s))
-    forces = chain.masses[None, :, None] * (acc - chain.gravity)
-    inertia = rot @ chain.inertias[None] @ np.swapaxes(rot, -1, -2)
-    spin = matvec(inertia, w)
-    moments = matvec(inertia, wd) + cross(w, spin)
+def _body_terms(chain: SerialChain, mo: ChainMotion, bodies=slice(None)):
+    """Per body i (frame i): COM c_i, its velocity, F_i = m(a_c − g), moment N_i about the COM, I_i ω_i.
+
+    ``bodies`` selects bodies (indices 0 … m−1 of bodies 1 … m), e.g. only those with mass.
+    """
+    index = np.arange(chain.dof)[bodies] + 1
+    rot = mo.rotations[:, index]
+    w, wd = mo.omega[:, index], mo.omega_dot[:, index]
+    s = matvec(rot, chain.centres_of_mass[None, bodies])
+    centres = mo.origins[:, index] + s
+    velocity = mo.velocity[:, index] + cross(w, s)
+    acc = mo.acceleration[:, index] + cross(wd, s) + cross(w, cross(w, s))
+    forces = chain.masses[None, bodies, None] * (acc - chain.gravity)
+    # I ω in the base frame as R (I_body (Rᵀ ω)): cheaper than forming R I Rᵀ
+    rot_t = np.swapaxes(rot, -1, -2)
+    spin = matvec(rot, matvec(chain.inertias[None, bodies], matvec(rot_t, w)))
+    moments = matvec(rot, matvec(chain.inertias[None, bodies], matvec(rot_t, wd))) + cross(w, spin)
     return centres, velocity, forces, moments, spin
 
 
@@ -54,7 +59,11 @@ def inverse_dynamics(chain: SerialChain, q, qd, qdd) -> Dynamics:
     (moments about the base origin), written as suffix sums over the bodies.
     Shapes ``(m,)`` or ``(N, m)``; the result always has a leading N axis.
     """
-    mo = chain_motion(chain, q, qd, qdd)
+    return inverse_dynamics_of_motion(chain, chain_motion(chain, q, qd, qdd))
+
+
+def inverse_dynamics_of_motion(chain: SerialChain, mo: ChainMotion) -> Dynamics:
+    """:func:`inverse_dynamics` of an already computed :class:`ChainMotion`."""
     centres, _, forces, moments, _ = _body_terms(chain, mo)
     f = _suffix_sum(forces)
     n_o = _suffix_sum(cross(centres, forces) + moments)
@@ -66,8 +75,16 @@ def inverse_dynamics(chain: SerialChain, q, qd, qdd) -> Dynamics:
 
 def base_wrench(chain: SerialChain, q, qd, qdd) -> tuple[np.ndarray, np.ndarray]:
     """(F₀, N₀), each (N, 3): the wrench the arm exerts on the base."""
-    dyn = inverse_dynamics(chain, q, qd, qdd)
-    return dyn.base_force, dyn.base_moment
+    return base_wrench_of_motion(chain, chain_motion(chain, q, qd, qdd))
+
+
+def base_wrench_of_motion(chain: SerialChain, mo: ChainMotion) -> tuple[np.ndarray, np.ndarray]:
+    """(F₀, N₀) of an already computed :class:`ChainMotion`: −Σ F_i and −Σ (c_i × F_i + N_i) over the bodies.
+
+    Bodies without mass or inertia carry nothing and are skipped.
+    """
+    centres, _, forces, moments, _ = _body_terms(chain, mo, chain.dynamic_bodies)
+    return -forces.sum(axis=1), -(cross(centres, forces) + moments).sum(axis=1)
 
 
 def momentum(chain: SerialChain, q, qd) -> tuple[np.ndarray, np.ndarray]:
