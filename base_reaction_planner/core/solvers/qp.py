@@ -1,0 +1,136 @@
+"""Dense strictly convex quadratic programs: min ½ xᵀHx + gᵀx  s.t.  G x ≤ h.
+
+The dual active-set method of Goldfarb and Idnani (Math. Programming 27,
+1983): start from the unconstrained minimum −H⁻¹g and add the most violated
+constraint, stepping in the primal and dual spaces until it holds, dropping a
+constraint whose multiplier would turn negative. Every iterate is dual
+feasible; the method ends optimal or with a proof that the constraints are
+inconsistent. The factorisation J = L⁻ᵀQ (H = LLᵀ, Q from the QR
+factorisation of L⁻¹N for the active normals N = QR) is updated by Givens
+rotations, O(n²) per added or dropped constraint. It suits the optimiser's
+subproblems: a few hundred variables, many constraints of which few are active.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import solve_triangular
+
+
+@dataclass(frozen=True)
+class QPResult:
+    x: np.ndarray  # the minimiser
+    multipliers: np.ndarray  # (K,) λ ≥ 0 of G x ≤ h, zero for inactive rows
+    feasible: bool  # False: the constraints are inconsistent (x, multipliers then meaningless)
+    iterations: int
+
+
+def _rotation(a: float, b: float) -> tuple[float, float]:
+    """(c, s) with c a + s b = hypot(a, b), −s a + c b = 0."""
+    rho = float(np.hypot(a, b))
+    if rho == 0.0:
+        return 1.0, 0.0
+    return a / rho, b / rho
+
+
+def _rotate_columns(j_mat: np.ndarray, i: int, k: int, c: float, s: float) -> None:
+    ci, ck = j_mat[:, i].copy(), j_mat[:, k].copy()
+    j_mat[:, i] = c * ci + s * ck
+    j_mat[:, k] = -s * ci + c * ck
+
+
+def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: np.ndarray,
+             tolerance: float = 1e-10, max_iterations: int | None = None) -> QPResult:
+    """Minimise ½ xᵀHx + gᵀx subject to G x ≤ h, H symmetric positive definite.
+
+    ``tolerance`` is the violation, relative to each row's norm, accepted as
+    satisfied. Raises ``numpy.linalg.LinAlgError`` if H is not positive definite.
+    """
+    n = gradient.size
+    normals = -np.asarray(g_rows, dtype=float).reshape(-1, n)  # GI form: nᵢᵀx ≥ bᵢ
+    bounds = -np.asarray(h, dtype=float).reshape(-1)
+    count = normals.shape[0]
+    chol = np.linalg.cholesky(hessian)
+    j_mat = solve_triangular(chol, np.eye(n), lower=True).T  # L⁻ᵀ
+    x = -j_mat @ (j_mat.T @ gradient)
+    r_mat = np.zeros((n, n))
+    norms = np.linalg.norm(normals, axis=1)
+    norms[norms == 0.0] = 1.0
+    active: list[int] = []
+    dual: list[float] = []
+    limit = max_iterations if max_iterations is not None else 10 * (n + count) + 100
+    iterations = 0
+
+    def result(feasible: bool) -> QPResult:
+        multipliers = np.zeros(count)
+        multipliers[active] = dual
+        return QPResult(x, multipliers, feasible, iterations)
+
+    def drop(position: int) -> None:
+        q = len(active)
+        r_mat[:, position:q - 1] = r_mat[:, position + 1:q].copy()
+        r_mat[:, q - 1] = 0.0
+        for j in range(position, q - 1):
+            c, s = _rotation(r_mat[j, j], r_mat[j + 1, j])
+            rj, rk = r_mat[j].copy(), r_mat[j + 1].copy()
+            r_mat[j], r_mat[j + 1] = c * rj + s * rk, -s * rj + c * rk
+            r_mat[j + 1, j] = 0.0
+            _rotate_columns(j_mat, j, j + 1, c, s)
+        del active[position]
+        del dual[position]
+
+    while iterations < limit:
+        slack = (normals @ x - bounds) / norms
+        if active:
+            slack[active] = np.inf
+        if count == 0:
+            return result(True)
+        p = int(np.argmin(slack))
+        if slack[p] >= -tolerance:
+            return result(True)
+        normal, bound = normals[p], bounds[p]
+        added = 0.0  # the new constraint's multiplier
+        while True:
+            iterations += 1
+            q = len(active)
+            d = j_mat.T @ normal
+            step_primal = j_mat[:, q:] @ d[q:]
+            step_dual = solve_triangular(r_mat[:q, :q], d[:q]) if q else np.zeros(0)
+            partial, blocking = np.inf, -1
+            for k in range(q):
+                if step_dual[k] > 1e-14:
+                    ratio = dual[k] / step_dual[k]
+                    if ratio < partial:
+                        partial, blocking = ratio, k
+            curvature = float(step_primal @ normal)
+            if curvature > 1e-12 * float(d @ d):
+                full = -(float(normal @ x) - bound) / curvature
+            else:
+                full = np.inf
+            if not np.isfinite(full) and not np.isfinite(partial):
+                return result(False)
+            step = min(full, partial)
+            if np.isfinite(full):
+                x = x + step * step_primal
+            for k in range(q):
+                dual[k] -= step * step_dual[k]
+            added += step
+            if step == full:  # add constraint p: reflect d[q:] onto its first entry (Householder)
+                tail = d[q:].copy()
+                sigma = float(np.linalg.norm(tail))
+                v = tail
+                v[0] += np.copysign(sigma, tail[0]) if tail[0] != 0.0 else sigma
+                vv = float(v @ v)
+                if vv > 0.0:
+                    j_mat[:, q:] -= np.outer(j_mat[:, q:] @ v, (2.0 / vv) * v)
+                d[q] = float(j_mat[:, q] @ normal)
+                r_mat[:q + 1, q] = d[:q + 1]
+                active.append(p)
+                dual.append(added)
+                break
+            drop(blocking)
+            if iterations >= limit:
+                return result(False)
+    return result(False)

@@ -1,0 +1,164 @@
+"""A damped SQP method for smooth problems  min f(x)  s.t.  c(x) ≤ 0.
+
+Each iteration solves the quadratic model of f with the linearised constraints
+(:func:`.qp.solve_qp`), its Hessian damped by λ·diag (Levenberg–Marquardt),
+accepts or rejects the step by the ℓ₁ merit function f + ν Σ max(0, c), and
+adapts λ by how well the model predicted the merit's change (Nielsen's rule).
+When the linearised constraints are inconsistent the subproblem is solved in
+its elastic form (Fletcher's Sℓ₁QP). The problem supplies a cheap positive
+semi-definite Hessian model (e.g. Gauss–Newton) and the exact Hessian of the
+Lagrangian; the method uses the cheap one until a step gains little and
+finishes with the exact one (quadratic convergence near a solution). An
+indefinite Hessian is shifted to be positive definite.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Protocol
+
+import numpy as np
+
+from .qp import solve_qp
+
+
+class EvaluationFailure(Exception):
+    """The problem cannot be evaluated at a trial point (the step is rejected)."""
+
+
+class SmoothProblem(Protocol):
+    def values(self, x: np.ndarray) -> tuple[float, np.ndarray]:
+        """(f, c) at x; raises :class:`EvaluationFailure` where undefined."""
+
+    def derivatives(self, x: np.ndarray, multipliers: np.ndarray | None, exact: bool
+                    ) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(f, ∇f, ∇²L, c, ∇c (K, n)) at x, L = f + Σ multipliers·c (None: zero multipliers).
+
+        ``exact`` False asks for a cheaper positive semi-definite model of ∇²L
+        (e.g. Gauss–Newton).
+        """
+
+
+@dataclass(frozen=True)
+class SQPOptions:
+    damping: float = 1e-3  # initial λ
+    max_iterations: int = 80
+    objective_tolerance: float = 1e-9  # stop when the exact model predicts less than this relative gain
+    constraint_tolerance: float = 1e-9  # max c accepted as satisfied
+    exact_below: float = 1e-3  # switch to the exact Hessian once a step gains less than this, relative
+
+
+@dataclass
+class SQPResult:
+    x: np.ndarray
+    f: float
+    c: np.ndarray
+    multipliers: np.ndarray
+    converged: bool
+    iterations: int
+    history: list = field(default_factory=list)  # (f, max c) per accepted iterate
+
+    @property
+    def violation(self) -> float:
+        return float(max(np.max(self.c, initial=0.0), 0.0))
+
+
+def _violation(c: np.ndarray) -> float:
+    return float(np.sum(np.maximum(c, 0.0)))
+
+
+def _convexified(hessian: np.ndarray) -> np.ndarray:
+    """H + σI with the smallest σ ≥ 0 (in steps of 10) for which Cholesky succeeds."""
+    scale = max(float(np.max(np.abs(np.diag(hessian)))), 1e-300)
+    shift = 0.0
+    while True:
+        candidate = hessian + shift * np.eye(hessian.shape[0])
+        try:
+            np.linalg.cholesky(candidate)
+            return candidate
+        except np.linalg.LinAlgError:
+            shift = 1e-10 * scale if shift == 0.0 else 10.0 * shift
+
+
+def _subproblem(hessian, gradient, c, rows, penalty):
+    """(step, multipliers of the rows, linearised violation) of the QP, relaxed if need be.
+
+    When the linearised constraints are inconsistent, the ones violated now
+    (c > 0) are relaxed together: c_k + ∇c_k d ≤ θ c_k with 0 ≤ θ ≤ 1 and a
+    cost ν θ Σ c_k (d = 0, θ = 1 is feasible); the others stay hard.
+    """
+    n = gradient.size
+    result = solve_qp(hessian, gradient, rows, -c)
+    if result.feasible:
+        return result.x, result.multipliers, 0.0
+    violated = c > 0.0
+    big_h = np.zeros((n + 1, n + 1))
+    big_h[:n, :n] = hessian
+    big_h[n, n] = 1e-8 * max(1.0, float(np.max(np.abs(np.diag(hessian)))))
+    big_g = np.append(gradient, penalty * float(np.sum(c[violated])))
+    theta_column = np.where(violated, -c, 0.0)[:, None]
+    relaxed_rows = np.vstack([np.hstack([rows, theta_column]), np.eye(1, n + 1, n), -np.eye(1, n + 1, n)])
+    result = solve_qp(big_h, big_g, relaxed_rows, np.concatenate([-c, [1.0, 0.0]]))
+    if not result.feasible:  # round-off at θ = 1: stay put
+        return np.zeros(n), np.zeros(c.size), _violation(c)
+    d = result.x[:n]
+    return d, result.multipliers[:c.size], _violation(c + rows @ d)
+
+
+def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOptions(),
+             multipliers: np.ndarray | None = None, exact: bool = False,
+             on_iteration: Callable | None = None) -> SQPResult:
+    """Minimise ``problem`` from x0 (where it must evaluate); see the module docstring.
+
+    ``exact`` True uses the exact Hessian from the start (e.g. warm starts near a solution).
+    """
+    x = np.array(x0, dtype=float)
+    f, g, hess, c, jac = problem.derivatives(x, multipliers, exact)
+    lam = np.zeros(c.size) if multipliers is None else np.array(multipliers, dtype=float)
+    damping, growth = options.damping, 2.0
+    penalty = 1.0
+    history = [(f, float(np.max(c, initial=0.0)))]
+    converged = False
+    iterations = 0
+    while iterations < options.max_iterations:
+        iterations += 1
+        model = _convexified(hess)
+        diagonal = np.maximum(np.diag(model), 1e-12 * float(np.max(np.diag(model))))
+        d, lam_new, lin_violation = _subproblem(model + damping * np.diag(diagonal), g, c, jac, penalty)
+        if lam_new.size and lin_violation == 0.0:  # elastic multipliers equal ν itself: no update from them
+            penalty = max(penalty, 1.5 * float(np.max(lam_new)))
+        violation = _violation(c)
+        predicted = -(g @ d + 0.5 * d @ model @ d) + penalty * (violation - lin_violation)
+        feasible = max(float(np.max(c, initial=0.0)), 0.0) <= options.constraint_tolerance
+        if predicted <= options.objective_tolerance * max(abs(f) + penalty * violation, 1e-300):
+            if not exact:  # the cheap model has nothing left to give: finish with the exact one
+                exact = True
+                f, g, hess, c, jac = problem.derivatives(x, lam, exact)
+                continue
+            if damping <= 1e-2:  # a stationary point of the merit: optimal if feasible, else infeasible
+                converged = feasible
+                break
+        try:
+            f_trial, c_trial = problem.values(x + d)
+            merit_trial = f_trial + penalty * _violation(c_trial)
+        except EvaluationFailure:
+            merit_trial = np.inf
+        merit = f + penalty * violation
+        ratio = (merit - merit_trial) / predicted if predicted > 0.0 else -np.inf
+        if ratio >= 1e-3:
+            x = x + d
+            lam = lam_new
+            gain = (merit - merit_trial) / max(abs(merit), 1e-300)
+            exact = exact or (gain < options.exact_below and feasible)
+            f, g, hess, c, jac = problem.derivatives(x, lam, exact)
+            damping *= max(1.0 / 3.0, 1.0 - (2.0 * min(ratio, 1.0) - 1.0) ** 3)
+            growth = 2.0
+            history.append((f, float(np.max(c, initial=0.0))))
+            if on_iteration is not None:
+                on_iteration(x, f, c)
+        else:
+            damping *= growth
+            growth *= 2.0
+            if damping > 1e12:
+                break
+    return SQPResult(x, f, c, lam, converged, iterations, history)
