@@ -16,7 +16,7 @@ from planning_fixtures import (REPORT_START, cost_of, report_plan, report_proble
                                seven_problem, tracking_error, with_joint, wrench_mismatch)
 
 from base_reaction_planner.core import config, planner
-from base_reaction_planner.core.methods import global_optimal
+from base_reaction_planner.core.methods.integral import planner as global_planner
 from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.cost import COST_CASES, FORCE, MOMENT
 from base_reaction_planner.core.errors import InvalidStartState, JointLimitViolation, PlanningError
@@ -103,7 +103,7 @@ def test_more_starts_find_nothing_better(case):
     problem = report_problem()
     weights = _weights(case)
     starts = {m: (report_plan(m, case).time, report_plan(m, case).positions) for m in ("pinv", "local")}
-    more = global_optimal.plan_global(problem, weights, case, starts=starts)
+    more = global_planner.plan_global(problem, weights, case, starts=starts)
     default = report_plan("global", case)
     assert cost_of(more, weights) >= cost_of(default, weights) * (1 - 1e-4)
     assert np.max(np.abs(more.velocities[[0, -1]])) <= 1e-12

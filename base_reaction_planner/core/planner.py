@@ -7,7 +7,7 @@ from dataclasses import replace
 from .methods.baselines import plan_fixed, plan_pinv
 from .cost import COST_CASES, MOMENT, CostWeights, case_weights
 from .errors import InvalidRequest, JointLimitViolation
-from .methods.global_optimal import plan_global
+from .methods.integral.planner import plan_global
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
 from .methods.stepwise import plan_stepwise

@@ -1,0 +1,146 @@
+"""The global method's nonlinear program: the integral cost and the joint limits at the nodes.
+
+    min_Θ  J(Θ) = Σ_n w_n R_nᵀ Q R_n        (R = [F₀; N₀], Gauss–Legendre weights w_n)
+    s.t.   lower ≤ q_j(t_n) ≤ upper,  |q̇_j(t_n)| ≤ v_j,  |q̈_j(t_n)| ≤ a_j,  |τ_j(t_n)| ≤ e_j
+           for every joint j and node n (τ the joint efforts of Newton–Euler),
+
+with q_r(t) the spline of :mod:`.basis` and everything else from the
+path (:mod:`.sensitivity`). A tiny regularisation ε Σ_n w_n |q̇_r(t_n)|² (ε of
+order 1e-9 of J, see the planner) picks the least redundant motion among
+motions of equal cost: a joint that does not change the base reaction (a
+wrist roll whose body's centre of mass lies on its axis, for the force) then
+stays still instead of drifting along a flat direction of J. J, the constraints and their first and second
+derivatives are sums over the nodes, assembled through the spline's local
+windows. Limits at or beyond ±1e8 count as none.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...cost import CostWeights
+from ...errors import PlanningError
+from ...solvers.sqp import EvaluationFailure
+from .basis import SplineBasis
+from .sensitivity import PathSensitivity
+
+NO_LIMIT = 1e8
+
+
+class IntegralProblem:
+    """J and the limit constraints as a :class:`~...solvers.sqp.SmoothProblem` in Θ (basis-major, size·r)."""
+
+    def __init__(self, sensitivity: PathSensitivity, basis: SplineBasis, weights: CostWeights,
+                 quadrature: np.ndarray, margins: np.ndarray | None = None, regularisation: float = 0.0):
+        self.sens = sensitivity
+        self.basis = basis
+        chain = sensitivity.chain
+        m = chain.dof
+        self.m = m
+        self.r = len(sensitivity.red)
+        self.qr0 = sensitivity.problem.start_positions[sensitivity.red]
+        k = sensitivity.outputs_size
+        wrench = np.array([weights.force] * 3 + [weights.moment] * 3)
+        self.square_weights = quadrature[:, None] * wrench[None, :]  # (N, 6): J = Σ sw · y²
+        self.regularisation = regularisation  # ε [cost units · s² / rad²]
+        self.rate_weights = regularisation * quadrature  # (N,): ε w_n on |q̇_r|²
+        margins = np.zeros((4, m)) if margins is None else np.asarray(margins, dtype=float).reshape(4, m)
+        upper = np.full(k, np.inf)
+        lower = np.full(k, -np.inf)
+        upper[6:6 + m], lower[6:6 + m] = chain.upper_limits - margins[0], chain.lower_limits + margins[0]
+        for block, limit in ((1, chain.velocity_limits), (2, chain.acceleration_limits), (3, chain.effort_limits)):
+            upper[6 + block * m:6 + (block + 1) * m] = limit - margins[block]
+            lower[6 + block * m:6 + (block + 1) * m] = -limit + margins[block]
+        upper[upper >= NO_LIMIT] = np.inf
+        lower[lower <= -NO_LIMIT] = -np.inf
+        self.upper_rows = np.flatnonzero(np.isfinite(upper))
+        self.lower_rows = np.flatnonzero(np.isfinite(lower))
+        self.upper, self.lower = upper, lower
+        self.evaluated: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+    @property
+    def size(self) -> int:
+        return self.basis.size * self.r
+
+    def motion(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_r, q̇_r, q̈_r) at the nodes, each (N, r), for Θ = x."""
+        theta = np.asarray(x, dtype=float).reshape(self.basis.size, self.r)
+        b = self.basis
+        return self.qr0 + b.values @ theta, b.rates @ theta, b.accelerations @ theta
+
+    def outputs(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(y (N, 6 + 4m), q (N, m)) at Θ = x; :class:`EvaluationFailure` where the path cannot be followed."""
+        key = x.tobytes()
+        if key not in self.evaluated:
+            try:
+                self.evaluated = {key: self.sens.outputs(*self.motion(x))}
+            except PlanningError as exc:
+                raise EvaluationFailure(str(exc)) from exc
+        return self.evaluated[key]
+
+    def _constraints(self, y: np.ndarray) -> np.ndarray:
+        """c ≤ 0: upper rows, then lower rows, each node-major."""
+        return np.concatenate([(y[:, self.upper_rows] - self.upper[self.upper_rows]).ravel(),
+                               (self.lower[self.lower_rows] - y[:, self.lower_rows]).ravel()])
+
+    def cost(self, y: np.ndarray) -> float:
+        """J of outputs y (without the regularisation)."""
+        return float(np.sum(self.square_weights * y[:, :6] ** 2))
+
+    def _regularisation(self, x: np.ndarray) -> float:
+        qdr = self.basis.rates @ np.asarray(x, dtype=float).reshape(self.basis.size, self.r)
+        return float(np.sum(self.rate_weights[:, None] * qdr * qdr))
+
+    def values(self, x: np.ndarray) -> tuple[float, np.ndarray]:
+        y, _ = self.outputs(x)
+        return self.cost(y) + self._regularisation(x), self._constraints(y)
+
+    def derivatives(self, x: np.ndarray, multipliers: np.ndarray | None, exact: bool = True):
+        """(J, ∇J, ∇²L, c, ∇c) at Θ = x.
+
+        ``exact``: the curvature of L = J + Σ μ c exact per node; else the
+        Gauss–Newton part 2 Σ w ∇R ∇Rᵀ only (positive semi-definite, cheap).
+        """
+        try:
+            qr, qdr, qddr = self.motion(x)
+            y, dy, q = self.sens.first_order(qr, qdr, qddr)
+        except PlanningError as exc:
+            raise EvaluationFailure(str(exc)) from exc
+        self.evaluated = {x.tobytes(): (y, q)}
+        n, k = y.shape
+        r = self.r
+        # ∂/∂y of L per node: 2 sw y on the wrench rows, ±μ on the limit rows
+        weights = np.zeros((n, k))
+        weights[:, :6] = 2.0 * self.square_weights * y[:, :6]
+        nu, nl = n * self.upper_rows.size, n * self.lower_rows.size
+        mu = np.zeros(nu + nl) if multipliers is None else np.asarray(multipliers, dtype=float)
+        weights[:, self.upper_rows] += mu[:nu].reshape(n, -1)
+        weights[:, self.lower_rows] -= mu[nu:].reshape(n, -1)
+        gradient_z = np.einsum("nki,nk->ni", dy[:, :6], weights[:, :6])
+        gradient_z[:, r:2 * r] += 2.0 * self.rate_weights[:, None] * qdr
+        gauss_newton = 2.0 * np.einsum("nki,nk,nkj->nij", dy[:, :6], self.square_weights, dy[:, :6])
+        rate_block = np.arange(r, 2 * r)
+        gauss_newton[:, rate_block, rate_block] += 2.0 * self.rate_weights[:, None]
+        if exact:
+            gauss_newton = gauss_newton + self.sens.curvature(qr, qdr, qddr, weights, dy)
+        per_node = gauss_newton.reshape(n, 3, r, 3, r)
+        grad = self.basis.gradient(gradient_z.reshape(n, 3, r))
+        hess = self.basis.hessian(per_node)
+        c = self._constraints(y)
+        jac = self._constraint_jacobian(dy)
+        return self.cost(y) + self._regularisation(x), grad, hess, c, jac
+
+    def _constraint_jacobian(self, dy: np.ndarray) -> np.ndarray:
+        """∇c, (K, size·r): rows through the spline's basis at each node."""
+        n = dy.shape[0]
+        b = self.basis.stacked()  # (N, 3, size)
+        r = self.r
+        parts = []
+        for rows, sign in ((self.upper_rows, 1.0), (self.lower_rows, -1.0)):
+            d = dy[:, rows].reshape(n, rows.size, 3, r)
+            parts.append(sign * np.einsum("nkai,naf->nkfi", d, b).reshape(n * rows.size, self.size))
+        return np.vstack(parts)
+
+    def node_values(self, x: np.ndarray) -> np.ndarray:
+        """q (N, m) at the nodes for Θ = x (from the last evaluation when it was at x)."""
+        return self.outputs(x)[1]

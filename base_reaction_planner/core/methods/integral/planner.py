@@ -1,0 +1,238 @@
+"""Global planning: minimise the integral cost J = ∫₀ᵀ RᵀQR dt within the joint limits (the report's §9 proposal).
+
+The redundant joints follow a rest-to-rest quintic B-spline (:mod:`.basis`);
+q_n comes from exact IK on the path r(t), q̇_n and q̈_n from eqs. (19)–(20). As
+v(0) = v(T) = 0 the whole arm starts and ends at rest; with
+``global_zero_end_acceleration`` the base reaction itself starts and ends at
+zero.
+
+J is integrated by Gauss–Legendre quadrature on a partition at least twice as
+fine as the spline's (never on the output grid, which a fine spline could
+exploit between samples). The joint position, velocity, acceleration and
+effort limits are constraints at every quadrature node. The nonlinear program
+(:mod:`.objective`) is solved by a damped SQP method (:mod:`...solvers.sqp`):
+Gauss–Newton steps far from the optimum, the exact Hessian of the Lagrangian
+near it. The spline is refined (``global_intervals``, doubled; knots even in
+the timing law's own parameter, so dense where the path changes fast), each
+level warm-started from the last, until J changes by less than
+``global_tolerance`` relative. Limits that hold at the nodes but not on the
+output grid are moved inwards by twice the overshoot and the last level is
+solved again. If no plan within the limits is found the result is the
+``fixed`` motion (q_r held), when that is within them, with a note saying so.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...cost import CostWeights
+from ...errors import JointLimitViolation, PlanningError
+from ...model.newton_euler import inverse_dynamics
+from ...path.timing import knot_times
+from ...plan import Plan, assemble
+from ...problem import PlanningProblem
+from ...solvers.sqp import EvaluationFailure, SQPOptions, SQPResult, minimise
+from .basis import SplineBasis
+from .objective import IntegralProblem
+from .sensitivity import PathSensitivity
+
+QUADRATURE_POINTS = 4  # Gauss–Legendre nodes per quadrature interval
+QUADRATURE_INTERVALS = 32  # the quadrature partition has at least this many intervals, and twice the spline's
+LIMIT_TIGHTENINGS = 4  # re-solves with limits moved in by the overshoot found on the output grid
+REGULARISATION = 1e-9  # ε = this × J(fixed) × T [per (rad/s)² s]: ∫|q̇_r|² of ~1 rad/s costs ~1e-9 of J
+SQP = SQPOptions(objective_tolerance=1e-9, max_iterations=80)
+
+
+def gauss_nodes(breaks: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre nodes and weights, ``points`` per interval of ``breaks``."""
+    x, w = np.polynomial.legendre.leggauss(points)
+    lo, hi = breaks[:-1, None], breaks[1:, None]
+    nodes = (lo + hi) / 2 + (hi - lo) / 2 * x[None, :]
+    weights = (hi - lo) / 2 * w[None, :]
+    return nodes.ravel(), weights.ravel()
+
+
+@dataclass
+class Level:
+    """One refinement level: its NLP and the SQP result on it."""
+
+    intervals: int
+    nlp: IntegralProblem
+    result: SQPResult
+
+    @property
+    def value(self) -> float:
+        return self.result.f
+
+
+def _interpolate(t_new: np.ndarray, t_old: np.ndarray, values: np.ndarray) -> np.ndarray:
+    return np.column_stack([np.interp(t_new, t_old, values[:, j]) for j in range(values.shape[1])])
+
+
+def _level_problem(problem: PlanningProblem, weights: CostWeights, intervals: int, q_guess, margins,
+                   regularisation: float):
+    timing = problem.path().timing
+    breaks = knot_times(timing, intervals)
+    nodes, quadrature = gauss_nodes(knot_times(timing, max(QUADRATURE_INTERVALS, 2 * intervals)), QUADRATURE_POINTS)
+    guess = None if q_guess is None else _interpolate(nodes, *q_guess)
+    sensitivity = PathSensitivity(problem, nodes, guess)
+    basis = SplineBasis.build(nodes, breaks, problem.settings.global_zero_end_acceleration)
+    return IntegralProblem(sensitivity, basis, weights, quadrature, margins, regularisation)
+
+
+def _solve(nlp: IntegralProblem, starts: list[np.ndarray], exact: bool) -> SQPResult:
+    """The best SQP result over the start points that can be evaluated (ranked: feasible first, then J).
+
+    If none can, the first start's error is raised: with the first start q_r
+    held still (``fixed``), that is the path's own error (say, IK failing
+    where the line leaves the workspace), not the optimiser's.
+    """
+    best, first_error = None, None
+    for x0 in starts:
+        try:
+            result = minimise(nlp, x0, SQP, exact=exact)
+        except EvaluationFailure as exc:
+            first_error = first_error or exc
+            continue
+        key = (result.violation > SQP.constraint_tolerance, result.f)
+        if best is None or key < best[0]:
+            best = (key, result)
+    if best is None:
+        raise first_error.__cause__ if isinstance(first_error.__cause__, PlanningError) else first_error
+    return best[1]
+
+
+def _on_grid(problem: PlanningProblem, nlp: IntegralProblem, x: np.ndarray):
+    """(t, q, q̇, q̈) of the spline Θ = x on the output grid."""
+    t = problem.sample_times()
+    basis = SplineBasis.build(t, nlp.basis.breaks, problem.settings.global_zero_end_acceleration)
+    q_nodes = nlp.node_values(x)
+    sensitivity = PathSensitivity(problem, t, _interpolate(t, nlp.sens.t, q_nodes))
+    theta = x.reshape(basis.size, nlp.r)
+    qr, qdr, qddr = nlp.qr0 + basis.values @ theta, basis.rates @ theta, basis.accelerations @ theta
+    q, frames, jac = sensitivity.positions(qr)
+    qd, qdd, _ = sensitivity.resolver.rates(frames, jac, sensitivity.v, sensitivity.a, qdr, qddr)
+    return t, q, qd, qdd
+
+
+def _overshoot(chain, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """(4, m) how far samples exceed each joint's position, velocity, acceleration and effort limits (0 where not)."""
+    position = np.maximum(np.max(chain.lower_limits - q, axis=0), np.max(q - chain.upper_limits, axis=0))
+    velocity = np.max(np.abs(qd), axis=0) - chain.velocity_limits
+    acceleration = np.max(np.abs(qdd), axis=0) - chain.acceleration_limits
+    effort = np.max(np.abs(inverse_dynamics(chain, q, qd, qdd).joint_efforts), axis=0) - chain.effort_limits
+    return np.maximum(np.vstack([position, velocity, acceleration, effort]), 0.0)
+
+
+def _active_limits(nlp: IntegralProblem, result: SQPResult) -> list[str]:
+    """Human-readable list of the limits active at the solution (positive multipliers)."""
+    names = nlp.sens.chain.joint_names
+    m, n = nlp.m, nlp.sens.t.size
+    quantities = ("position", "velocity", "acceleration", "effort")
+    out = {}
+    mu = result.multipliers
+    for offset, rows, side in ((0, nlp.upper_rows, "upper"), (n * nlp.upper_rows.size, nlp.lower_rows, "lower")):
+        block = mu[offset:offset + n * rows.size].reshape(n, rows.size) if rows.size else np.zeros((n, 0))
+        for column, row in enumerate(rows):
+            hit = np.flatnonzero(block[:, column] > 1e-12 * max(1.0, abs(result.f)))
+            if hit.size:
+                quantity, joint = divmod(int(row) - 6, m)
+                t = nlp.sens.t[hit]
+                out[(names[joint], quantities[quantity], side)] = (t.min(), t.max())
+    return [f"{j} {qty} ({side}) at t = {lo:.3g}–{hi:.3g} s" for (j, qty, side), (lo, hi) in sorted(out.items())]
+
+
+def optimise(problem: PlanningProblem, weights: CostWeights,
+             starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None):
+    """Converged optimum: (levels, converged); ``starts`` maps labels to (t, q) of other plans, extra first-level guesses."""
+    s = problem.settings
+    intervals = s.global_intervals
+    levels: list[Level] = []
+    guess = None  # (t, q) of the last level's solution at its nodes
+    x_prev = None
+    regularisation = 0.0
+    while True:
+        nlp = _level_problem(problem, weights, intervals, guess, None, regularisation)
+        if x_prev is None:  # ε from J of the fixed motion (q_r held), the same on every level
+            try:
+                held = nlp.values(np.zeros(nlp.size))[0]
+            except EvaluationFailure as exc:
+                raise exc.__cause__ if isinstance(exc.__cause__, PlanningError) else exc
+            regularisation = REGULARISATION * held * problem.duration
+            nlp = _level_problem(problem, weights, intervals, guess, None, regularisation)
+        red = nlp.sens.red
+        if x_prev is None:
+            candidates = [np.zeros(nlp.size)]
+            for t_s, q_s in (starts or {}).values():
+                offsets = _interpolate(nlp.sens.t, t_s, q_s[:, red]) - nlp.qr0
+                candidates.append(nlp.basis.fit(offsets))
+            result = _solve(nlp, candidates, exact=False)
+        else:
+            offsets = _interpolate(nlp.sens.t, *x_prev) - nlp.qr0
+            result = _solve(nlp, [nlp.basis.fit(offsets)], exact=True)
+        levels.append(Level(intervals, nlp, result))
+        q_nodes = nlp.node_values(result.x)
+        guess = (nlp.sens.t, q_nodes)
+        x_prev = (nlp.sens.t, q_nodes[:, red])
+        converged = len(levels) > 1 and abs(levels[-2].value - result.f) <= s.global_tolerance * abs(result.f)
+        infeasible = result.violation > SQP.constraint_tolerance  # finer splines will not mend it
+        if converged or infeasible or 2 * intervals > s.global_max_intervals:
+            return levels, converged
+        intervals *= 2
+
+
+def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, combined: CostWeights | None = None,
+                starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> Plan:
+    """The integral-cost optimum within the limits, rest to rest; see the module docstring."""
+    started = time.perf_counter()
+    chain = problem.chain
+    try:
+        levels, converged = optimise(problem, weights, starts)
+    except EvaluationFailure as exc:
+        raise JointLimitViolation(f"the global method found no motion it can evaluate: {exc}") from None
+    final = levels[-1]
+    nlp, result = final.nlp, final.result
+    notes = []
+    t, q, qd, qdd = _on_grid(problem, nlp, result.x)
+    margins = np.zeros((4, chain.dof))
+    for _ in range(LIMIT_TIGHTENINGS):  # limits hold at the nodes; make them hold on the output grid too
+        excess = _overshoot(chain, q, qd, qdd)
+        if not np.any(excess > 0.0) or result.violation > SQP.constraint_tolerance:
+            break
+        margins = margins + 2.0 * excess
+        nlp = _level_problem(problem, weights, final.intervals, (nlp.sens.t, nlp.node_values(result.x)), margins,
+                             nlp.regularisation)
+        try:
+            result = minimise(nlp, result.x, SQP, exact=True)
+        except EvaluationFailure:
+            break
+        t, q, qd, qdd = _on_grid(problem, nlp, result.x)
+    feasible = not np.any(_overshoot(chain, q, qd, qdd) > 0.0)
+    evaluations = sum(level.nlp.sens.evaluations for level in levels) + nlp.sens.evaluations
+    if feasible:
+        levels[-1] = Level(final.intervals, nlp, result)
+        refinement = ", ".join(f"{level.intervals} intervals: J = {level.value:.10g}" for level in levels)
+        notes.append(f"integral cost (Gauss quadrature, {nlp.sens.t.size} nodes); spline refinement {refinement}")
+        active = _active_limits(nlp, result)
+        if active:
+            notes.append("active limits: " + "; ".join(active))
+        if not converged:
+            notes.append(f"J not converged to {problem.settings.global_tolerance:g} relative by "
+                         f"{levels[-1].intervals} spline intervals (global_max_intervals)")
+        if not result.converged:
+            notes.append(f"the optimiser stopped after {result.iterations} iterations at the last level "
+                         "before its convergence test; J may be slightly above the optimum")
+    else:
+        zero = np.zeros(nlp.size)
+        t, q, qd, qdd = _on_grid(problem, nlp, zero)
+        if np.any(_overshoot(chain, q, qd, qdd) > 0.0):
+            raise JointLimitViolation(
+                f"no rest-to-rest motion along this path found within the joint limits of {', '.join(chain.joint_names)}"
+                " (neither the optimiser's nor the one with the redundant joints held)")
+        notes.append("the global optimiser found no motion within the joint limits; this plan holds the redundant "
+                     "joints still (the fixed method's motion)")
+    return assemble(problem, "global", cost_name, weights, t, q, qd, qdd, started, evaluations,
+                    combined=combined, notes=tuple(notes))
