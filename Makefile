@@ -6,6 +6,7 @@
 #   make test    lint, then pytest
 #   make lint    ruff
 #   make run     start the planner node with config/nasa_4dof.yaml
+#                (another arm: make run PARAMS=config/space_arm_7dof.yaml URDF=config/space_arm_7dof.urdf)
 #   make demo    tools/demo.py          make bench   benchmarks/run.py + service_call.py
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
@@ -39,6 +40,9 @@ export AMENT_PREFIX_PATH := $(abspath $(VENV))
 PIP_INSTALL := $(VPY) -m pip install --disable-pip-version-check --no-input -q
 LINT_PATHS := base_reaction_planner test tools launch benchmarks setup.py
 PARAMS ?= config/nasa_4dof.yaml
+# A URDF file for robot_description (empty: the params file's robot model).
+URDF ?=
+ROBOT_DESCRIPTION_PARAMS := $(BUILD)/robot_description.yaml
 
 # File stamps: each step reruns only when its inputs change.
 STAMP_REQS := $(VENV)/.stamp-requirements
@@ -98,7 +102,12 @@ test: lint pytest
 
 run: $(STAMP_PKG)
 	@echo "planner_node: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE"
+ifneq ($(strip $(URDF)),)
+	$(VPY) tools/robot_description_params.py $(URDF) $(ROBOT_DESCRIPTION_PARAMS)
+	$(VENV)/bin/planner_node --ros-args --params-file $(PARAMS) --params-file $(ROBOT_DESCRIPTION_PARAMS)
+else
 	$(VENV)/bin/planner_node --ros-args --params-file $(PARAMS)
+endif
 
 demo: $(STAMP_PKG)
 	$(VPY) tools/demo.py

@@ -1,8 +1,9 @@
 """``base-reaction-plan``: plan the report's example from the command line.
 
-Reads a ROS 2 params file (the node's, ``config/nasa_4dof.yaml`` by default),
-plans the point-to-point motion for the chosen methods and cost cases, and
-writes to ``--out``:
+Reads a ROS 2 params file (the node's, ``config/nasa_4dof.yaml`` by default)
+and, with ``--urdf FILE``, the arm's URDF as ``robot_description``, plans the
+point-to-point motion for the chosen methods and cost cases, and writes to
+``--out``:
 
 * ``<method>_<cost>.json`` and ``<method>_<cost>.csv`` per run (see
   :mod:`base_reaction_planner.export` for the formats),
@@ -97,6 +98,9 @@ def build_parser(methods, costs) -> argparse.ArgumentParser:
     )
     parser.add_argument("--config", type=Path, default=None,
                         help="ROS 2 params file (default: the package's config/nasa_4dof.yaml)")
+    parser.add_argument("--urdf", type=Path, default=None, metavar="FILE",
+                        help="the arm's URDF, used as robot_description (chain from robot.base_link to "
+                             "robot.tip_link of the config); default: the config's robot model")
     parser.add_argument("--method", action="append", default=None, metavar="NAME",
                         help=f"planning method, repeatable or comma list (default: all: {', '.join(methods)})")
     parser.add_argument("--cost", action="append", default=None, metavar="CASE",
@@ -196,8 +200,14 @@ def run(argv) -> int:
     if config_path is None:
         raise UsageError(f"no default config found ({CONFIG_NAME} not installed nor next to the package); "
                          "pass --config FILE")
+    overrides = {}
+    if args.urdf is not None:
+        try:
+            overrides["robot_description"] = args.urdf.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise UsageError(f"--urdf: cannot read {str(args.urdf)!r}: {getattr(exc, 'strerror', None) or exc}") from None
     try:
-        params = config.read_params_file(config_path)
+        params = config.read_params_file(config_path, overrides=overrides)
     except config.ConfigError as exc:
         raise UsageError(str(exc)) from None
 

@@ -15,9 +15,13 @@ A thin adapter around the ROS-free core (:mod:`base_reaction_planner.core`):
   time_from_start; a new plan stops the previous playback) or all at once
   (``burst``);
 * every entry of :data:`base_reaction_planner.core.config.PARAMETERS` as a
-  declared parameter with a descriptor; changes are validated as a whole
+  declared parameter with a descriptor, and for every joint of the chain the
+  family ``joint_limits.<joint>.<field>`` (MoveIt's joint_limits.yaml layout;
+  unset unless the params file or ``ros2 param set`` gives a value; setting
+  one to "not set" removes the override); changes are validated as a whole
   (the would-be parameter set must build a chain, settings and a problem), a
-  bad one is refused with the reason and the old value stays.
+  bad one is refused with the reason and the old value stays. The robot model
+  is ``robot_description`` (URDF) if set, else the DH table.
 
 Concurrency: the node runs on a MultiThreadedExecutor. The service has its own
 MutuallyExclusiveCallbackGroup, so requests are **queued** and served one at a
@@ -58,6 +62,8 @@ from base_reaction_planner_interfaces.srv import PlanPointToPoint
 from . import ros_conversions as conv
 from .core import config, cost as cost_module, planner
 from .core.errors import PlanningError
+from .core.model import joint_limits
+from .core.model.urdf import parse_urdf
 from .core.problem import PlanningProblem
 from .core.redundancy import JointSplit
 
@@ -124,6 +130,28 @@ def parameter_descriptor(spec: config.ParameterSpec) -> ParameterDescriptor:
     return descriptor
 
 
+def joint_limit_descriptor(name: str) -> ParameterDescriptor:
+    """The descriptor of ``joint_limits.<joint>.<field>`` (dynamically typed: MoveIt files write ``0`` for 0.0)."""
+    _, field = joint_limits.split_name(name)
+    kind = 'true or false' if field in joint_limits.FLAGS else 'a number'
+    return ParameterDescriptor(
+        name=name, dynamic_typing=True,
+        description=f'joint limit override, MoveIt joint_limits.yaml layout ({field}); not set: the model\'s limit',
+        additional_constraints=f'{kind}; max_* > 0, min_position <= max_position; has_*_limits false removes the '
+                               'limit; unset (ros2 param delete): the robot model\'s limit')
+
+
+def model_summary(params: dict, chain) -> str:
+    """One line on where the robot model comes from."""
+    if params['robot_description'].strip():
+        model = parse_urdf(params['robot_description'])
+        source = f"URDF {model.name!r}, chain {params['robot.base_link'] or model.root} -> {params['robot.tip_link']}"
+    else:
+        source = 'DH table'
+    return (f"robot model: {source}, {chain.dof} joints ({', '.join(chain.joint_names)}), "
+            f"{chain.total_mass:g} kg, base frame {chain.base_frame}")
+
+
 def validate_parameters(params: dict) -> None:
     """Check a whole parameter set; :class:`config.ConfigError` says what is wrong.
 
@@ -178,7 +206,9 @@ class PlannerNode(Node):
 
         try:
             self._declare_parameters()
-            self._check_no_unknown_overrides()
+            chain = config.build_chain(self._read_parameters())
+            self._declare_joint_limits(chain)
+            self._check_no_unknown_overrides(chain)
             self._params = self._read_parameters()
             validate_parameters(self._params)
         except config.ConfigError:
@@ -200,6 +230,7 @@ class PlannerNode(Node):
             PLAYBACK_PERIOD, self._on_playback_tick, callback_group=self._playback_group, autostart=False)
         self._service = self.create_service(
             PlanPointToPoint, SERVICE_NAME, self._serve, callback_group=self._service_group)
+        self.get_logger().info(model_summary(self._params, config.build_chain(self._params)))
         self.get_logger().info(
             f"ready: service {self.resolve_service_name(SERVICE_NAME)}, topic {self.resolve_topic_name(WRENCH_TOPIC)} "
             f"({self._params['wrench_publish_mode']}), methods {', '.join(planner.METHODS)}, "
@@ -215,19 +246,40 @@ class PlannerNode(Node):
             except Exception as exc:  # rclpy's InvalidParameterTypeException / ValueException
                 raise config.ConfigError(f'parameter {spec.name!r}: {exc}') from None
 
-    def _check_no_unknown_overrides(self) -> None:
+    def _declare_joint_limits(self, chain) -> None:
+        """Declare ``joint_limits.<joint>.<field>`` for each joint of ``chain`` not declared yet (unset, or the override)."""
+        for joint in chain.joint_names:
+            for field in joint_limits.FIELDS:
+                name = f'{joint_limits.PREFIX}{joint}.{field}'
+                if not self.has_parameter(name):
+                    self.declare_parameter(name, None, joint_limit_descriptor(name))
+
+    def _check_no_unknown_overrides(self, chain) -> None:
         """A params-file key (or override) that no parameter declares is an error, not ignored."""
         overrides = getattr(self, '_parameter_overrides', {}) or {}
         unknown = sorted(name for name in overrides if not self.has_parameter(name))
+        limits = [name for name in unknown if joint_limits.is_joint_limit(name)]
+        if limits:
+            try:
+                joint, _ = joint_limits.split_name(limits[0])
+            except joint_limits.JointLimitsError as exc:
+                raise config.ConfigError(str(exc)) from None
+            raise config.ConfigError(
+                f"parameter {limits[0]!r}: the chain has no joint {joint!r} (its joints: {', '.join(chain.joint_names)})")
         if unknown:
             raise config.ConfigError(
                 f"unknown parameter(s) {', '.join(unknown)} for node {self.get_fully_qualified_name()}; "
-                f"known: {', '.join(spec.name for spec in config.PARAMETERS)}")
+                f"known: {', '.join(spec.name for spec in config.PARAMETERS)} and "
+                f"joint_limits.<joint>.<field> ({', '.join(joint_limits.FIELDS)})")
 
     def _read_parameters(self) -> dict:
         params = {}
         for spec in config.PARAMETERS:
             params[spec.name] = config.check_value(spec.name, self.get_parameter(spec.name).value)
+        for suffix, param in self.get_parameters_by_prefix(joint_limits.PREFIX.rstrip('.')).items():
+            if param.value is not None:
+                name = joint_limits.PREFIX + suffix
+                params[name] = config.check_value(name, param.value)
         return params
 
     def parameters_snapshot(self) -> dict:
@@ -235,12 +287,22 @@ class PlannerNode(Node):
         with self._params_lock:
             return {k: (list(v) if isinstance(v, list) else v) for k, v in self._params.items()}
 
+    @staticmethod
+    def _apply(params: dict, changes) -> None:
+        """Put parameter changes into a flat dict; an unset joint_limits entry leaves it."""
+        for param in changes:
+            if param.name in config.SPECS:
+                params[param.name] = config.check_value(param.name, param.value)
+            elif joint_limits.is_joint_limit(param.name):
+                if param.value is None:
+                    params.pop(param.name, None)
+                else:
+                    params[param.name] = config.check_value(param.name, param.value)
+
     def _on_set_parameters(self, changes) -> SetParametersResult:
         candidate = self.parameters_snapshot()
         try:
-            for param in changes:
-                if param.name in config.SPECS:
-                    candidate[param.name] = config.check_value(param.name, param.value)
+            self._apply(candidate, changes)
             validate_parameters(candidate)
         except config.ConfigError as exc:
             names = ', '.join(p.name for p in changes)
@@ -250,9 +312,17 @@ class PlannerNode(Node):
 
     def _after_set_parameters(self, changes) -> None:
         with self._params_lock:
-            for param in changes:
-                if param.name in config.SPECS:
-                    self._params[param.name] = config.check_value(param.name, param.value)
+            self._apply(self._params, changes)
+            params = dict(self._params)
+        model = {'robot_description', *config.URDF_PARAMETERS, *config.DH_TABLE_PARAMETERS}
+        if any(p.name in model for p in changes):
+            chain = config.build_chain(params)
+            self.get_logger().info(model_summary(params, chain))
+        elif any(joint_limits.is_joint_limit(p.name) and p.value is None for p in changes):
+            chain = config.build_chain(params)  # an unset entry is undeclared by rclpy: declared again below
+        else:
+            return
+        self._declare_joint_limits(chain)  # outside the lock: declaring runs the callbacks above
 
     # ------------------------------------------------------------ joint_states
 

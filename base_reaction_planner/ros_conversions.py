@@ -18,7 +18,10 @@ Everything here is free of node state, so it can be tested without DDS:
 The trajectory follows the JointTrajectoryController's rules: joint names from
 the configuration, ``header.stamp`` zero ("start on receipt"), ``frame_id`` the
 base frame, strictly increasing ``time_from_start`` starting at 0, positions,
-velocities and accelerations of the arm's size at every point, no efforts.
+velocities and accelerations of the arm's size at every point, and the
+planned joint efforts (Newton–Euler of the samples) unless the
+``trajectory_efforts`` parameter is false: a JointTrajectoryController
+without an effort command interface rejects a trajectory with efforts.
 """
 
 from __future__ import annotations
@@ -104,6 +107,7 @@ class ResolvedRequest:
     method: str
     cost: str
     start_source: str  # 'request', 'joint_states' or 'parameter'
+    trajectory_efforts: bool = True  # fill JointTrajectoryPoint.effort
 
 
 def _finite(name: str, values) -> None:
@@ -184,7 +188,7 @@ def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
     settings = config.build_settings(params, time_step)
     problem = PlanningProblem(chain, start, np.array(goal), duration, max_acceleration,
                               tuple(params['robot.redundant_joints']), settings)
-    return ResolvedRequest(problem, method, cost, source)
+    return ResolvedRequest(problem, method, cost, source, bool(params['trajectory_efforts']))
 
 
 # ------------------------------------------------------------ messages
@@ -218,13 +222,15 @@ def executability(plan: Plan, start_positions=None) -> tuple[bool, list[str]]:
     return not reasons, reasons
 
 
-def joint_trajectory(plan: Plan, start_positions=None) -> JointTrajectory:
+def joint_trajectory(plan: Plan, start_positions=None, efforts: bool = True) -> JointTrajectory:
     """The plan as a JointTrajectory for ros2_control's JointTrajectoryController.
 
     ``header.stamp`` is zero (the controller starts it on receipt),
     ``frame_id`` the base frame. If ``start_positions`` is given and the first
     sample is within :data:`START_TOLERANCE` of it, the first point carries the
-    start state exactly.
+    start state exactly. With ``efforts`` each point carries the joint efforts
+    of the plan [N m | N] (what the joints exert with the base held fixed);
+    without, the effort fields are empty.
     """
     msg = JointTrajectory()
     msg.header.frame_id = plan.base_frame
@@ -245,6 +251,8 @@ def joint_trajectory(plan: Plan, start_positions=None) -> JointTrajectory:
         point.positions = positions[k].tolist()
         point.velocities = plan.velocities[k].tolist()
         point.accelerations = plan.accelerations[k].tolist()
+        if efforts:
+            point.effort = plan.joint_efforts[k].tolist()
         point.time_from_start = Duration(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
         points.append(point)
     msg.points = points
@@ -290,7 +298,7 @@ def fill_response(response, resolved: ResolvedRequest, plan: Plan, baseline: Pla
     start = resolved.problem.start_positions
     response.success = True
     response.error_code = int(response.SUCCESS)
-    response.trajectory = joint_trajectory(plan, start)
+    response.trajectory = joint_trajectory(plan, start, resolved.trajectory_efforts)
     response.base_wrench = base_wrenches(plan)
     executable, reasons = executability(plan, start)
     response.executable = executable

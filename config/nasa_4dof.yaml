@@ -9,10 +9,14 @@
 #
 # Read by the node (--params-file) and by base-reaction-plan (--config).
 # Every key is declared by the node; an unknown key is an error.
+# The same arm as a URDF: config/nasa_4dof.urdf (robot_description below).
 base_reaction_planner:
   ros__parameters:
+    robot_description: ''                        # '': the DH table below, not a URDF
     robot:
-      base_frame: base_link
+      base_link: ''                              # URDF only: the chain's root and tip links
+      tip_link: ''
+      base_frame: ''                             # '': base_link for a DH table
       joint_names: [joint_1, joint_2, joint_3, joint_4]
       joint_types: [revolute, revolute, revolute, revolute]
       # DH rows i = 1..4 (a [m], alpha [rad], d [m], theta offset [rad]).
@@ -62,3 +66,4 @@ base_reaction_planner:
     global_tolerance: 1.0e-4                     # relative change of J that ends refinement
     global_zero_end_acceleration: false          # true: reaction also zero at both ends (converges slowly)
     wrench_publish_mode: realtime                # realtime | burst
+    trajectory_efforts: true                     # false for a JointTrajectoryController without effort interface

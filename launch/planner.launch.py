@@ -1,6 +1,13 @@
-"""Start the base-reaction planner node with the NASA 4-DOF arm's parameters.
+"""Start the base-reaction planner node, by default with the NASA 4-DOF arm's parameters.
 
     ros2 launch base_reaction_planner planner.launch.py
+    ros2 launch base_reaction_planner planner.launch.py \\
+        params_file:=$(ros2 pkg prefix base_reaction_planner)/share/base_reaction_planner/config/space_arm_7dof.yaml \\
+        urdf:=$(ros2 pkg prefix base_reaction_planner)/share/base_reaction_planner/config/space_arm_7dof.urdf
+
+Arguments: ``params_file`` (a ROS 2 params file keyed by the node name
+``base_reaction_planner``), ``urdf`` (a URDF file whose text becomes the
+``robot_description`` parameter; empty: the params file's robot model).
 
 Remember the network rule when you launch it: export
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (and a ROS_DOMAIN_ID) first.
@@ -10,19 +17,36 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, OpaqueFunction
+from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
 
-def generate_launch_description():
-    params = os.path.join(
-        get_package_share_directory('base_reaction_planner'), 'config', 'nasa_4dof.yaml')
-    return LaunchDescription([
+def _planner(context):
+    parameters = [LaunchConfiguration('params_file').perform(context)]
+    urdf = LaunchConfiguration('urdf').perform(context)
+    if urdf:
+        with open(urdf, encoding='utf-8') as handle:
+            parameters.append({'robot_description': handle.read()})
+    return [
         Node(
             package='base_reaction_planner',
             executable='planner_node',
-            # The node name under which config/nasa_4dof.yaml keys its parameters.
+            # The node name under which the params files key their parameters.
             name='base_reaction_planner',
             output='screen',
-            parameters=[params],
+            parameters=parameters,
         ),
+    ]
+
+
+def generate_launch_description():
+    config = os.path.join(get_package_share_directory('base_reaction_planner'), 'config')
+    return LaunchDescription([
+        DeclareLaunchArgument('params_file', default_value=os.path.join(config, 'nasa_4dof.yaml'),
+                              description='ROS 2 params file of the planner node'),
+        DeclareLaunchArgument('urdf', default_value='',
+                              description='URDF file loaded into robot_description (empty: the params file\'s '
+                                          'robot model)'),
+        OpaqueFunction(function=_planner),
     ])

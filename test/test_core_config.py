@@ -49,7 +49,7 @@ def test_shipped_config_is_the_report_s_example():
     np.testing.assert_allclose(params["goal"], [1.2, -0.5, 0.2], rtol=0, atol=0)
     assert params["duration"] == 2.0 and params["max_acceleration"] == 2.0 and params["time_step"] == 0.1
     assert params["robot.redundant_joints"] == ["joint_1"]
-    assert params["robot.base_frame"] == "base_link"
+    assert config.build_chain(params).base_frame == "base_link"  # robot.base_frame '' means base_link for DH
     assert params["method"] == "global"
     np.testing.assert_allclose(params["robot.gravity"], [0.0, 0.0, 0.0])
 

@@ -116,9 +116,8 @@ def check_controller_rules(response, start, joint_names, base_frame, duration):
     assert all(b > a for a, b in zip(ns, ns[1:])), 'time_from_start must increase strictly'
     assert ns[-1] == round(duration * 1e9)
     for p in traj.points:
-        assert len(p.positions) == len(p.velocities) == len(p.accelerations) == m
-        assert len(p.effort) == 0
-        assert all(math.isfinite(v) for v in (*p.positions, *p.velocities, *p.accelerations))
+        assert len(p.positions) == len(p.velocities) == len(p.accelerations) == len(p.effort) == m
+        assert all(math.isfinite(v) for v in (*p.positions, *p.velocities, *p.accelerations, *p.effort))
     assert list(traj.points[0].positions) == [float(v) for v in start], 'first point = start state'
     for end in (traj.points[0], traj.points[-1]):
         assert max(abs(v) for v in end.velocities) <= FLOAT_EPS, 'at rest at both ends'
@@ -182,10 +181,12 @@ def test_explicit_request_equals_the_core(planner, params, method, cost, fields)
 
 @pytest.mark.parametrize('method', ['fixed', 'local', 'global'])
 def test_trajectory_follows_the_controller_rules(planner, params, method):
+    from base_reaction_planner.core import config
+
     response = planner.call(method=method, cost='force')
     assert response.success and response.executable, response.message
     check_controller_rules(response, params['start_positions'], params['robot.joint_names'],
-                           params['robot.base_frame'], params['duration'])
+                           config.build_chain(params).base_frame, params['duration'])
     assert 'executable' in response.message
 
 

@@ -205,10 +205,30 @@ def test_joint_trajectory_carries_the_plan_exactly(plan, params):
         assert list(point.positions) == plan.positions[k].tolist()
         assert list(point.velocities) == plan.velocities[k].tolist()
         assert list(point.accelerations) == plan.accelerations[k].tolist()
-        assert len(point.effort) == 0
+        assert list(point.effort) == plan.joint_efforts[k].tolist()
     ns = times_ns(traj)
     assert ns[0] == 0 and np.all(np.diff(ns) > 0)
     assert np.max(np.abs(ns * 1e-9 - plan.time)) < 1e-12
+
+
+def test_efforts_are_the_plans_rnea_and_can_be_left_out(plan, params):
+    """A JointTrajectoryController without an effort interface rejects points with efforts."""
+    from base_reaction_planner.core.model.newton_euler import inverse_dynamics
+
+    traj = conv.joint_trajectory(plan, plan.problem.start_positions)
+    efforts = np.array([list(p.effort) for p in traj.points])
+    expected = inverse_dynamics(plan.problem.chain, plan.positions, plan.velocities, plan.accelerations).joint_efforts
+    np.testing.assert_allclose(efforts, expected, rtol=1e-12, atol=1e-12)
+    assert np.max(np.abs(efforts)) > 1.0  # the report's example needs tens of N m: not a vacuous check
+    bare = conv.joint_trajectory(plan, plan.problem.start_positions, efforts=False)
+    assert all(len(p.effort) == 0 for p in bare.points)
+    from base_reaction_planner_interfaces.srv import PlanPointToPoint
+
+    for setting in (True, False):
+        resolved = conv.resolve_request(make_request(), dict(params, trajectory_efforts=setting))
+        assert resolved.trajectory_efforts is setting
+        response = conv.fill_response(PlanPointToPoint.Response(), resolved, plan, plan, 0.1)
+        assert [len(p.effort) for p in response.trajectory.points] == [4 if setting else 0] * len(plan.time)
 
 
 def test_first_point_is_the_start_state(plan):

@@ -13,15 +13,19 @@ from pathlib import Path
 
 import numpy as np
 
+from .model import joint_limits
 from .model.chain import PRISMATIC, REVOLUTE, Inertial, JointLimits, SerialChain
 from .model.dh import DHRow, dh_chain
 from .cost import COST_CASES
 from .path.cycloid import ROOTS
 from .model.transforms import translation, xyz_rpy_transform
+from .model.urdf import URDFError, chain_from_urdf
 from .planner import DEFAULT_METHOD, METHODS
 from .problem import STEP_SOLVERS, HookeJeevesOptions, PlannerSettings
 
 NODE_NAME = "base_reaction_planner"
+DH_BASE_FRAME = "base_link"
+"""The base frame of a DH-table arm when ``robot.base_frame`` is empty."""
 PUBLISH_MODES = ("realtime", "burst")
 
 
@@ -40,7 +44,12 @@ class ParameterSpec:
 
 _HALF_PI = float(np.pi / 2)
 PARAMETERS: tuple[ParameterSpec, ...] = (
-    ParameterSpec("robot.base_frame", "base_link", "str", "frame of the base; wrench and goal are in it"),
+    ParameterSpec("robot_description", "", "str", "the robot's URDF (XML text); empty: the DH table (robot.joint_names "
+                  "... robot.velocity_limits)"),
+    ParameterSpec("robot.base_link", "", "str", "URDF: the chain's root link (empty: the URDF's root link)"),
+    ParameterSpec("robot.tip_link", "", "str", "URDF: the chain's tip link"),
+    ParameterSpec("robot.base_frame", "", "str", "frame of the base; wrench and goal are in it (empty: the chain's "
+                  "root link with a URDF, base_link with the DH table)"),
     ParameterSpec("robot.joint_names", ["joint_1", "joint_2", "joint_3", "joint_4"], "str[]", "joint names, base outwards"),
     ParameterSpec("robot.joint_types", ["revolute"] * 4, "str[]", "revolute or prismatic, one per joint",
                   choices=(REVOLUTE, PRISMATIC)),
@@ -93,8 +102,16 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
                   "global method: also zero joint accelerations (and so base reaction) at both ends"),
     ParameterSpec("wrench_publish_mode", "realtime", "str", "base_wrench playback: realtime or burst (node only)",
                   choices=PUBLISH_MODES),
+    ParameterSpec("trajectory_efforts", True, "bool", "fill the trajectory's effort fields with the planned joint "
+                  "efforts (false for a JointTrajectoryController without an effort interface)"),
 )
 SPECS = {spec.name: spec for spec in PARAMETERS}
+DH_TABLE_PARAMETERS = ("robot.joint_names", "robot.joint_types", "robot.dh_a", "robot.dh_alpha", "robot.dh_d",
+                       "robot.dh_theta", "robot.base_xyz", "robot.base_rpy", "robot.masses", "robot.centers_of_mass",
+                       "robot.inertias", "robot.position_lower", "robot.position_upper", "robot.velocity_limits")
+"""The robot model of the DH table: not used when ``robot_description`` holds a URDF."""
+URDF_PARAMETERS = ("robot.base_link", "robot.tip_link")
+"""Parameters of the URDF chain: only meaningful with a ``robot_description``."""
 
 
 class ConfigError(ValueError):
@@ -118,7 +135,16 @@ def _flatten(tree: dict, prefix: str = "") -> dict:
 
 
 def check_value(name: str, value):
-    """The value coerced to the parameter's kind, or :class:`ConfigError` saying why not."""
+    """The value coerced to the parameter's kind, or :class:`ConfigError` saying why not.
+
+    Besides :data:`PARAMETERS`, the family ``joint_limits.<joint>.<field>``
+    (MoveIt's joint_limits.yaml layout, :mod:`.model.joint_limits`) is accepted.
+    """
+    if joint_limits.is_joint_limit(name):
+        try:
+            return joint_limits.check_value(name, value)
+        except joint_limits.JointLimitsError as exc:
+            raise ConfigError(str(exc)) from None
     spec = SPECS.get(name)
     if spec is None:
         raise ConfigError(f"unknown parameter {name!r}")
@@ -160,8 +186,12 @@ def check_value(name: str, value):
     return value
 
 
-def read_params_file(path, node_name: str = NODE_NAME) -> dict:
-    """Parameters from a ROS 2 params file, over the defaults; unknown keys are an error."""
+def read_params_file(path, node_name: str = NODE_NAME, overrides: dict | None = None) -> dict:
+    """Parameters from a ROS 2 params file, over the defaults; unknown keys are an error.
+
+    ``overrides`` (e.g. ``robot_description`` read from a URDF file) apply on
+    top of the file before the whole set is checked.
+    """
     import yaml  # noqa: PLC0415 - only the file reader needs it
 
     path = Path(path)
@@ -185,7 +215,12 @@ def read_params_file(path, node_name: str = NODE_NAME) -> dict:
             params[name] = check_value(name, value)
         except ConfigError as exc:
             raise ConfigError(f"config {path}: {exc}") from None
-    build_chain(params)
+    for name, value in (overrides or {}).items():
+        params[name] = check_value(name, value)
+    try:
+        build_chain(params)
+    except ConfigError as exc:
+        raise ConfigError(f"config {path}: {exc}") from None
     return params
 
 
@@ -197,7 +232,37 @@ def _per_joint(params: dict, name: str, count: int, width: int = 1) -> np.ndarra
 
 
 def build_chain(params: dict) -> SerialChain:
-    """The :class:`SerialChain` the parameters describe, or :class:`ConfigError`."""
+    """The :class:`SerialChain` the parameters describe, or :class:`ConfigError`.
+
+    A non-empty ``robot_description`` is the URDF of the arm, the chain from
+    ``robot.base_link`` to ``robot.tip_link``; otherwise the DH table. The
+    ``joint_limits.*`` entries then set or remove limits of the chain's joints.
+    """
+    for key in ("robot.tool_xyz", "robot.gravity"):
+        if len(params[key]) != 3:
+            raise ConfigError(f"parameter {key!r} needs 3 values, got {len(params[key])}")
+    chain = _urdf_chain(params) if params["robot_description"].strip() else _dh_chain(params)
+    try:
+        return joint_limits.with_overrides(chain, params)
+    except joint_limits.JointLimitsError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def _urdf_chain(params: dict) -> SerialChain:
+    if not params["robot.tip_link"]:
+        raise ConfigError("robot_description is set but robot.tip_link is empty: name the chain's tip link")
+    try:
+        return chain_from_urdf(params["robot_description"], params["robot.base_link"], params["robot.tip_link"],
+                               params["robot.tool_xyz"], params["robot.gravity"], params["robot.base_frame"])
+    except URDFError as exc:
+        raise ConfigError(f"robot_description: {exc}") from None
+
+
+def _dh_chain(params: dict) -> SerialChain:
+    for key in URDF_PARAMETERS:
+        if params[key]:
+            raise ConfigError(f"{key} is set ({params[key]!r}) but robot_description is empty: pass the arm's URDF "
+                              "as robot_description (launch argument urdf, --urdf, make run URDF=...)")
     names = list(params["robot.joint_names"])
     m = len(names)
     if m == 0:
@@ -211,7 +276,7 @@ def build_chain(params: dict) -> SerialChain:
     inertias = _per_joint(params, "robot.inertias", m, 6)
     low, high = _per_joint(params, "robot.position_lower", m), _per_joint(params, "robot.position_upper", m)
     vmax = _per_joint(params, "robot.velocity_limits", m)
-    for key in ("robot.base_xyz", "robot.base_rpy", "robot.tool_xyz", "robot.gravity"):
+    for key in ("robot.base_xyz", "robot.base_rpy"):
         if len(params[key]) != 3:
             raise ConfigError(f"parameter {key!r} needs 3 values, got {len(params[key])}")
     try:
@@ -223,7 +288,8 @@ def build_chain(params: dict) -> SerialChain:
             limits = JointLimits(low[i], high[i], vmax[i], owner=owner)
             rows.append(DHRow(names[i], types[i], a[i], alpha[i], d[i], theta[i], inertial, limits))
         return dh_chain(rows, xyz_rpy_transform(params["robot.base_xyz"], params["robot.base_rpy"]),
-                        translation(params["robot.tool_xyz"]), params["robot.gravity"], params["robot.base_frame"])
+                        translation(params["robot.tool_xyz"]), params["robot.gravity"],
+                        params["robot.base_frame"] or DH_BASE_FRAME)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
 

@@ -44,6 +44,6 @@ class SingularPath(PlanningError):
 
 
 class JointLimitViolation(PlanningError):
-    """No plan of the method keeps within the joint position/velocity limits."""
+    """No plan of the method keeps within the joint position, velocity, acceleration and effort limits."""
 
     code = "joint_limits"

@@ -33,20 +33,34 @@ def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights,
     raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
 
 
+UNITS = {"position": ("rad", "m"), "velocity": ("rad/s", "m/s"), "acceleration": ("rad/s^2", "m/s^2"),
+         "effort": ("N m", "N")}
+"""Units of each limited quantity: (revolute joint, prismatic joint)."""
+
+
 def check_limits(plan: Plan) -> Plan:
-    """Raise :class:`JointLimitViolation` if any sample leaves the position or velocity limits."""
+    """Raise :class:`JointLimitViolation` if any sample leaves a position, velocity, acceleration or effort limit.
+
+    Both bounds of each: [lower, upper] for positions, ±limit for the rest.
+    Efforts are the plan's own (RNEA of its samples, base held fixed). The
+    message names the method, joint, quantity, value, limit and time of the
+    first sample out of bounds (quantities in that order).
+    """
     chain = plan.problem.chain
     names = chain.joint_names
     for label, values, low, high in (
         ("position", plan.positions, chain.lower_limits, chain.upper_limits),
         ("velocity", plan.velocities, -chain.velocity_limits, chain.velocity_limits),
+        ("acceleration", plan.accelerations, -chain.acceleration_limits, chain.acceleration_limits),
+        ("effort", plan.joint_efforts, -chain.effort_limits, chain.effort_limits),
     ):
         bad = (values < low) | (values > high)
         if bad.any():
             k, j = divmod(int(bad.argmax()), values.shape[1])
+            unit = UNITS[label][0 if chain.is_revolute[j] else 1]
             raise JointLimitViolation(
-                f"method {plan.method!r} takes {names[j]} to {label} {values[k, j]:.6g} at t = {plan.time[k]:.4g} s, "
-                f"outside [{low[j]:.6g}, {high[j]:.6g}]"
+                f"method {plan.method!r} takes {names[j]} to {label} {values[k, j]:.6g} {unit} at t = "
+                f"{plan.time[k]:.4g} s, outside [{low[j]:.6g}, {high[j]:.6g}]"
             )
     return plan
 
