@@ -187,6 +187,31 @@ def format_table(plans) -> str:
     return "\n".join(out)
 
 
+LIMIT_QUANTITIES = ("position", "velocity", "acceleration", "effort")
+
+
+def format_limit_usage(plans, usage) -> str:
+    """How much of each joint limit the plans use (``usage``: planner.limit_usage); '' if they use none.
+
+    A DH table's "no limit" of 1e9 shows as use 0: the section is printed only
+    when some plan uses at least 0.1 % of some limit.
+    """
+    rows, used = [], 0.0
+    for plan in plans:
+        cells = [plan.method, plan.cost]
+        for quantity, entry in ((q, usage(plan)[q]) for q in LIMIT_QUANTITIES):
+            cells.append("-" if entry is None else f"{entry[0]:.2f} {entry[1]}")
+            used = max(used, 0.0 if entry is None else entry[0])
+        rows.append(cells)
+    if used < 1e-3:
+        return ""
+    header = ["method", "cost", *LIMIT_QUANTITIES]
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(line, widths)).rstrip() for line in [header, ["-" * w for w in widths], *rows]]
+    return "\n".join(["limit use: peak |value| / limit and the joint at it (position: distance from the middle of "
+                      "the range / half the range); above 1 breaks the limit", *lines])
+
+
 def run(argv) -> int:
     from .core import config, cost as cost_module, planner, problem as problem_module  # noqa: PLC0415
 
@@ -265,7 +290,11 @@ def run(argv) -> int:
 
         written += write_figures(results, out_dir)
     if results:
-        print(format_table([plan for plans in results.values() for plan in plans.values()]))
+        every = [plan for plans in results.values() for plan in plans.values()]
+        print(format_table(every))
+        limits = format_limit_usage(every, planner.limit_usage)
+        if limits:
+            print("\n" + limits)
         print(f"\nwrote {len(written)} files to {out_dir} in {time.perf_counter() - started:.1f} s")
     if failures:
         codes = {code for _, code, _ in failures}

@@ -246,13 +246,17 @@ class PlannerNode(Node):
             except Exception as exc:  # rclpy's InvalidParameterTypeException / ValueException
                 raise config.ConfigError(f'parameter {spec.name!r}: {exc}') from None
 
-    def _declare_joint_limits(self, chain) -> None:
-        """Declare ``joint_limits.<joint>.<field>`` for each joint of ``chain`` not declared yet (unset, or the override)."""
+    def _declare_joint_limits(self, chain, use_overrides: bool = True) -> None:
+        """Declare ``joint_limits.<joint>.<field>`` for each joint of ``chain`` not declared yet.
+
+        At start a params-file value (override) is taken; later (a new chain,
+        or an entry unset at run time, which rclpy undeclares) they are unset.
+        """
         for joint in chain.joint_names:
             for field in joint_limits.FIELDS:
                 name = f'{joint_limits.PREFIX}{joint}.{field}'
                 if not self.has_parameter(name):
-                    self.declare_parameter(name, None, joint_limit_descriptor(name))
+                    self.declare_parameter(name, None, joint_limit_descriptor(name), ignore_override=not use_overrides)
 
     def _check_no_unknown_overrides(self, chain) -> None:
         """A params-file key (or override) that no parameter declares is an error, not ignored."""
@@ -322,7 +326,7 @@ class PlannerNode(Node):
             chain = config.build_chain(params)  # an unset entry is undeclared by rclpy: declared again below
         else:
             return
-        self._declare_joint_limits(chain)  # outside the lock: declaring runs the callbacks above
+        self._declare_joint_limits(chain, use_overrides=False)  # outside the lock: declaring runs the callbacks
 
     # ------------------------------------------------------------ joint_states
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
 from .methods.baselines import plan_fixed, plan_pinv
 from .cost import COST_CASES, MOMENT, CostWeights, case_weights
 from .errors import InvalidRequest, JointLimitViolation
@@ -63,6 +65,33 @@ def check_limits(plan: Plan) -> Plan:
                 f"{plan.time[k]:.4g} s, outside [{low[j]:.6g}, {high[j]:.6g}]"
             )
     return plan
+
+
+def limit_usage(plan: Plan) -> dict[str, tuple[float, str] | None]:
+    """How close the plan comes to each kind of limit: quantity → (largest fraction used, joint), None if no limit.
+
+    Velocity, acceleration, effort: peak |value| / limit; position: peak
+    distance from the middle of the range / half the range (1 = on a bound).
+    """
+    chain = plan.problem.chain
+    middle, half = (chain.upper_limits + chain.lower_limits) / 2, (chain.upper_limits - chain.lower_limits) / 2
+    with np.errstate(invalid="ignore"):  # unbounded joints: inf - inf
+        spans = {
+            "position": (np.abs(plan.positions - middle), half),
+            "velocity": (np.abs(plan.velocities), chain.velocity_limits),
+            "acceleration": (np.abs(plan.accelerations), chain.acceleration_limits),
+            "effort": (np.abs(plan.joint_efforts), chain.effort_limits),
+        }
+    out = {}
+    for label, (values, limit) in spans.items():
+        limited = np.isfinite(limit)
+        if not limited.any():
+            out[label] = None
+            continue
+        fraction = np.where(limited, np.max(values, axis=0) / np.where(limited, limit, 1.0), -np.inf)
+        j = int(np.argmax(fraction))
+        out[label] = (float(fraction[j]), chain.joint_names[j])
+    return out
 
 
 def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = "combined",
