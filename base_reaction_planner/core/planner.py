@@ -11,6 +11,7 @@ from .methods.global_optimal import plan_global
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
 from .methods.stepwise import plan_stepwise
+from .timing.planning import check_base_wrench, needs_timing, plan_timed
 
 METHODS = ("global", "local", "report", "fixed", "pinv")
 """Planning methods; see the README for what each does."""
@@ -18,10 +19,15 @@ METHODS = ("global", "local", "report", "fixed", "pinv")
 COST_FREE_METHODS = ("fixed", "pinv")
 """Methods whose motion does not depend on the cost: planned once, judged by each case."""
 
+COST_FREE_TIMINGS = ("cycloid", "time_optimal")
+"""Timings that do not depend on the cost either (``optimal`` and ``min_peak`` follow it)."""
+
 DEFAULT_METHOD = "global"
 
 
 def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights, combined: CostWeights | None) -> Plan:
+    if method in METHODS and needs_timing(problem):
+        return plan_timed(problem, method, cost, weights, combined)
     if method == "global":
         return plan_global(problem, weights, cost, combined)
     if method in ("report", "local"):
@@ -31,6 +37,11 @@ def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights,
     if method == "pinv":
         return plan_pinv(problem, weights, cost, combined)
     raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
+
+
+def cost_free(problem: PlanningProblem, method: str) -> bool:
+    """Whether the method's motion under the problem's timing ignores the cost case."""
+    return method in COST_FREE_METHODS and problem.settings.timing in COST_FREE_TIMINGS
 
 
 def check_limits(plan: Plan) -> Plan:
@@ -68,7 +79,7 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = "co
         return plan_cases(problem, method, ("combined",))["combined"]
     if weights is None:
         weights = case_weights(cost)
-    return check_limits(_run(problem, method, cost, weights, None))
+    return check_limits(check_base_wrench(_run(problem, method, cost, weights, None)))
 
 
 def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
@@ -77,14 +88,14 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
         if case not in COST_CASES:
             raise InvalidRequest(f"unknown cost {case!r}; known costs: {', '.join(COST_CASES)}")
     force = plan(problem, method, "force")
-    moment = force.with_cost("moment", MOMENT) if method in COST_FREE_METHODS else plan(problem, method, "moment")
+    moment = force.with_cost("moment", MOMENT) if cost_free(problem, method) else plan(problem, method, "moment")
     combined = combined_from(force, moment)
     out = {"force": force.with_combined_integral(combined), "moment": moment.with_combined_integral(combined)}
     if "combined" in cases:
-        if method in COST_FREE_METHODS:
+        if cost_free(problem, method):
             out["combined"] = out["force"].with_cost("combined", combined)
         else:
-            plan_c = check_limits(_run(problem, method, "combined", combined, combined))
+            plan_c = check_limits(check_base_wrench(_run(problem, method, "combined", combined, combined)))
             spent = plan_c.summary.planning_time + force.summary.planning_time + moment.summary.planning_time
             out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent))
     return {case: out[case] for case in cases}

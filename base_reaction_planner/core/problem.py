@@ -11,7 +11,7 @@ from .path.cycloid import ROOTS, CycloidProfile
 from .errors import InvalidRequest, InvalidStartState
 from .model.kinematics import forward_kinematics
 from .path.line import StraightLinePath
-from .path.timing import TimingLaw
+from .path.timing import TIMING_LAWS, TimingLaw
 from .redundancy import JointSplit, Resolver
 
 
@@ -45,6 +45,10 @@ class PlannerSettings:
     global_max_intervals: int = 128  # `global`: refinement stops here at the latest
     global_tolerance: float = 1e-4  # `global`: relative change of J that ends refinement
     global_zero_end_acceleration: bool = False  # `global`: q̈ = 0 at both ends too (slower convergence)
+    timing: str = "cycloid"  # speed law along the line: one of TIMING_LAWS (core/timing)
+    timing_zero_end_acceleration: bool = False  # optimised laws: s̈ = 0 at both ends too
+    max_base_force: float = 0.0  # limit on |F₀| [N] every plan must keep; 0: none
+    max_base_moment: float = 0.0  # limit on |N₀| [N m]; 0: none
 
     def __post_init__(self) -> None:
         for name in ("time_step", "sample_period", "ik_tolerance", "max_condition"):
@@ -66,6 +70,12 @@ class PlannerSettings:
         for name in ("step_solver", "report_step_solver"):
             if getattr(self, name) not in STEP_SOLVERS:
                 raise InvalidRequest(f"{name} must be 'newton' or 'hooke_jeeves', got {getattr(self, name)!r}")
+        if self.timing not in TIMING_LAWS:
+            raise InvalidRequest(f"unknown timing {self.timing!r}; known timings: {', '.join(TIMING_LAWS)}")
+        for name, unit in (("max_base_force", "N"), ("max_base_moment", "N m")):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0.0:
+                raise InvalidRequest(f"{name} must be finite and >= 0 {unit} (0: no limit), got {value}")
 
 
 @dataclass(frozen=True)

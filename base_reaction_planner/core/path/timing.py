@@ -11,6 +11,9 @@ from typing import Protocol
 
 import numpy as np
 
+TIMING_LAWS = ("cycloid", "optimal", "min_peak", "time_optimal")
+"""Speed laws a request may ask for: the report's cycloid, or one optimised along the path (core/timing)."""
+
 
 class TimingLaw(Protocol):
     """Rest-to-rest scalar motion from s = 0 at t = 0 to s = distance at t = duration."""
