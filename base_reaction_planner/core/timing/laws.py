@@ -39,6 +39,9 @@ PEAK_SEGMENTS = 800
 PHASE_ONE_MARGIN = 0.02
 """Phase I stops once every limit ratio is below 1 − this."""
 RTOL = 1e-9
+JOINT_MARGIN = 1e-4
+"""Joint limits are held this much (relative) inside, so that they also hold between the grid nodes, where
+q̇ = q′(s)√β(s) and the like deviate from the nodes' values by O(Δs²) (planner.check_limits is exact)."""
 
 
 class TimingSolverError(PlanningError):
@@ -69,16 +72,18 @@ def wrench_weights(weights: CostWeights) -> np.ndarray:
 
 
 def timing_limits(problem: PlanningProblem) -> Limits:
-    """|s̈| ≤ max_acceleration, the settings' base-wrench limits (0: none) and the chain's joint limits."""
+    """|s̈| ≤ max_acceleration, the settings' base-wrench limits (0: none), the chain's joint limits
+    (held JOINT_MARGIN inside)."""
     s = problem.settings
     chain = problem.chain
+    inside = 1.0 - JOINT_MARGIN
     return Limits(
         max_acceleration=problem.max_acceleration,
         max_base_force=s.max_base_force if s.max_base_force > 0.0 else np.inf,
         max_base_moment=s.max_base_moment if s.max_base_moment > 0.0 else np.inf,
-        joint_velocity=chain.velocity_limits,
-        joint_acceleration=chain.acceleration_limits,
-        joint_effort=chain.effort_limits,
+        joint_velocity=chain.velocity_limits * inside,
+        joint_acceleration=chain.acceleration_limits * inside,
+        joint_effort=chain.effort_limits * inside,
         joint_names=tuple(chain.joint_names),
     )
 
@@ -124,10 +129,14 @@ def _ratio(bounds, beta: np.ndarray) -> float:
 
 
 def _phase_one(setup: _Setup, beta0: np.ndarray, duration: float | None) -> tuple[np.ndarray | None, BarrierResult]:
-    """A β strictly inside every limit, from β0 (on duration = T if given), or None and the best found."""
-    scaled = [b.with_scaling(True) for b in setup.bounds]
+    """A β strictly inside every limit, from β0 (on duration = T if given), or None and the best found.
+
+    Minimises p with every limit row scaled ‖·‖² ≤ p L² (p: the largest squared ratio).
+    """
+    scaled = [b.with_scale("square") for b in setup.bounds]
     program = TimingProgram(setup.s, setup.maps, scaled, "peak")
-    p0 = 1.05 * _ratio(setup.bounds, beta0) + 1e-9
+    p0 = 1.05 * max((float(b.scaled_ratios(beta0).max()) for b in scaled if b.scaled_ratios(beta0).size),
+                    default=0.0) + 1e-9
     result = minimise(program, program.join(beta0, p0), duration, rtol=1e-10,
                       stop=lambda z: z[-1] < 1.0 - PHASE_ONE_MARGIN)
     beta, _ = program.split(result.z)

@@ -22,8 +22,10 @@ Costs (all convex in β for a fixed joint path):
 * ``duration``: Σ Δt_k, convex;
 * ``peak``: an extra unknown p with ‖W‖_w ≤ p at every segment end.
 
-A family of limits may be *scaled* by p (‖·‖ ≤ p L): that is the peak
-problem, and the phase-I problem that looks for a feasible start.
+A family of limits may be *scaled* by p: ``"linear"`` ‖·‖ ≤ p L (a second-order
+cone: the peak problem) or ``"square"`` ‖·‖² ≤ p L² (q′²β ≤ p v² for speeds),
+which makes p the largest squared ratio of every family at once: the phase-I
+problem that looks for a feasible start.
 """
 
 from __future__ import annotations
@@ -59,9 +61,12 @@ class SegmentMaps:
         return cls(left, right, gamma)
 
 
+SCALINGS = ("fixed", "linear", "square")
+
+
 @dataclass(frozen=True)
 class Bound:
-    """Rows ‖G_i (β_k, β_{k+1}) + c_i‖ ≤ L_i (× p when ``scaled``) on segments k = ``segment``."""
+    """Rows ‖G_i (β_k, β_{k+1}) + c_i‖ ≤ L_i on segments k = ``segment`` (``scale``: ≤ p L_i, or ‖·‖² ≤ p L_i²)."""
 
     label: str
     segment: np.ndarray  # (K,) int
@@ -69,7 +74,7 @@ class Bound:
     offset: np.ndarray  # (K, d)
     limit: np.ndarray  # (K,)
     at: np.ndarray  # (K,) node index where the row applies (for messages)
-    scaled: bool = False
+    scale: str = "fixed"  # one of SCALINGS
     names: tuple[str, ...] = ()  # per-row owner (a joint), for messages; empty: the label says it
     gram: np.ndarray = field(init=False, repr=False)
 
@@ -85,27 +90,46 @@ class Bound:
         """(K,) ‖·‖ / L."""
         return np.linalg.norm(self.values(beta), axis=1) / self.limit
 
-    def with_scaling(self, scaled: bool) -> "Bound":
-        return Bound(self.label, self.segment, self.gain, self.offset, self.limit, self.at, scaled, self.names)
+    @property
+    def scaled(self) -> bool:
+        return self.scale != "fixed"
+
+    def scaled_ratios(self, beta: np.ndarray) -> np.ndarray:
+        """(K,) the least p with the rows inside under ``scale``: ‖·‖/L (linear) or (‖·‖/L)² (square)."""
+        r = self.ratios(beta)
+        return r * r if self.scale == "square" else r
+
+    def with_scale(self, scale: str) -> "Bound":
+        return Bound(self.label, self.segment, self.gain, self.offset, self.limit, self.at, scale, self.names)
 
 
 @dataclass(frozen=True)
 class SpeedBound:
-    """Rows q′_i² β_k ≤ v_i² (× p when ``scaled``) at nodes k = ``node``."""
+    """Rows q′_i² β_k ≤ v_i² at nodes k = ``node`` (``scale`` "square": ≤ p v_i²)."""
 
     label: str
     node: np.ndarray  # (K,) int
     weight: np.ndarray  # (K,) q′²
     limit: np.ndarray  # (K,) v²
-    scaled: bool = False
+    scale: str = "fixed"  # "fixed" or "square"
     names: tuple[str, ...] = ()
+
+    @property
+    def scaled(self) -> bool:
+        return self.scale != "fixed"
 
     def ratios(self, beta: np.ndarray) -> np.ndarray:
         """(K,) |q̇| / v."""
-        return np.sqrt(np.maximum(self.weight * beta[self.node], 0.0) / self.limit)
+        return np.sqrt(self.scaled_ratios(beta))
 
-    def with_scaling(self, scaled: bool) -> "SpeedBound":
-        return SpeedBound(self.label, self.node, self.weight, self.limit, scaled, self.names)
+    def scaled_ratios(self, beta: np.ndarray) -> np.ndarray:
+        """(K,) the least p with the rows inside when scaled (q′²β ≤ p v²): (|q̇|/v)²."""
+        return np.maximum(self.weight * beta[self.node], 0.0) / self.limit
+
+    def with_scale(self, scale: str) -> "SpeedBound":
+        if scale == "linear":
+            raise ValueError("a speed bound scales as 'square' only (q'^2 beta <= p v^2 stays convex)")
+        return SpeedBound(self.label, self.node, self.weight, self.limit, scale, self.names)
 
 
 def _end_maps(node_a: np.ndarray, node_b: np.ndarray, node_c: np.ndarray, maps: SegmentMaps):
@@ -188,7 +212,7 @@ def wrench_bound(coef: PathCoefficients, maps: SegmentMaps, weights: np.ndarray)
     cols = root > 0.0
     gain, offset, seg, at = _end_maps(coef.wrench_a[:, cols] * root[cols], coef.wrench_b[:, cols] * root[cols],
                                       coef.wrench_c[:, cols] * root[cols], maps)
-    return Bound("peak", seg, gain, offset, np.ones(seg.size), at, scaled=True)
+    return Bound("peak", seg, gain, offset, np.ones(seg.size), at, scale="linear")
 
 
 @dataclass(frozen=True)
@@ -389,12 +413,12 @@ class TimingProgram:
         beta, p = self.split(z)
         out = []
         for b in self.bounds:
-            scale = p if b.scaled else 1.0
             if isinstance(b, Bound):
                 w = b.values(beta)
-                out.append((scale * b.limit) ** 2 - np.sum(w * w, axis=1))
+                square = b.limit**2 * {"fixed": 1.0, "linear": p * p, "square": p}[b.scale]
+                out.append(square - np.sum(w * w, axis=1))
             else:
-                out.append(scale * b.limit - b.weight * beta[b.node])
+                out.append((p if b.scaled else 1.0) * b.limit - b.weight * beta[b.node])
         return out
 
     def feasible(self, z: np.ndarray) -> bool:
@@ -429,10 +453,12 @@ class TimingProgram:
                 inv = 1.0 / slack
                 g = -dg * inv[:, None]
                 h = -hg * inv[:, None, None] + dg[:, :, None] * dg[:, None, :] * (inv**2)[:, None, None]
-                if b.scaled:
-                    dgp = 2.0 * p * b.limit**2
+                if b.scaled:  # ∂slack/∂p and ∂²slack/∂p² of (pL)² or pL²
+                    linear = b.scale == "linear"
+                    dgp = 2.0 * p * b.limit**2 if linear else b.limit**2
+                    d2gp = 2.0 * b.limit**2 if linear else 0.0
                     part = self._assemble(value, b.segment, g, h, -dgp * inv, dg * (dgp * inv**2)[:, None],
-                                          float(np.sum(-2.0 * b.limit**2 * inv + (dgp * inv) ** 2)))
+                                          float(np.sum(-d2gp * inv + (dgp * inv) ** 2)))
                 else:
                     part = self._assemble(value, b.segment, g, h)
             else:
