@@ -318,7 +318,16 @@ def test_time_optimal_is_within_1e3_of_the_continuous_optimum_and_touches_the_li
     peak = np.max(np.linalg.norm(pin_wrench(plan)[0], axis=1))
     assert 0.999 * 10.0 <= peak <= 1.001 * 10.0
     fine = fine_plan(plan)
-    assert np.max(np.linalg.norm(pin_wrench(fine)[0], axis=1)) <= 1.001 * 10.0
+    assert np.max(np.linalg.norm(pin_wrench(fine)[0], axis=1)) <= 1.0001 * 10.0
+
+
+def test_time_optimal_with_a_moment_limit_holds_it_between_samples():
+    """Here |N₀| rises along some segments: the limit must hold at both ends of each, not only where s̈ starts."""
+    plan = timed_plan("time_optimal", max_base_moment=12.0)
+    fine = fine_plan(plan)
+    peak = np.max(np.linalg.norm(pin_wrench(fine)[1], axis=1))
+    assert 0.999 * 12.0 <= peak <= 1.0001 * 12.0, peak
+    assert plan.time[-1] < timed_plan("time_optimal", max_base_moment=11.0).time[-1]
 
 
 def test_time_optimal_converges_under_mesh_refinement(force_oracle):
