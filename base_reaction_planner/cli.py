@@ -5,8 +5,11 @@ plans the point-to-point motion for the chosen methods and cost cases, and
 writes to ``--out``:
 
 * ``<method>_<cost>.json`` and ``<method>_<cost>.csv`` per run (see
-  :mod:`base_reaction_planner.export` for the formats),
-* the PNGs of the report's Figures 4–9 (see :mod:`base_reaction_planner.figures`),
+  :mod:`base_reaction_planner.export` for the formats); under an optimised
+  speed law (``--timing``) ``<method>_<timing>_<cost>.*``,
+* the PNGs of the report's Figures 4–9 for the cycloid runs, and with two
+  speed laws or more ``timing_laws_<cost>.png`` comparing them for ``fixed``
+  (see :mod:`base_reaction_planner.figures`),
 
 then prints one summary row per (method, cost) run on stdout.
 
@@ -89,7 +92,7 @@ def _names(values, known, what: str) -> list[str]:
     return list(dict.fromkeys(out))
 
 
-def build_parser(methods, costs) -> argparse.ArgumentParser:
+def build_parser(methods, costs, timings=()) -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
         description="Plan point-to-point motions of a redundant arm on a spacecraft or station that minimise the "
@@ -110,6 +113,15 @@ def build_parser(methods, costs) -> argparse.ArgumentParser:
                         help="end-effector goal in the base frame [m]")
     parser.add_argument("--start-positions", type=float, nargs="+", default=None, metavar="Q",
                         help="start configuration, one value per joint [rad | m]")
+    parser.add_argument("--timing", action="append", default=None, metavar="LAW",
+                        help=f"speed law, repeatable or comma list, or all: {', '.join(timings)} (default: config "
+                             "timing); each plans the selected methods that support it")
+    parser.add_argument("--timing-zero-end-acceleration", action="store_true",
+                        help="optimised speed laws: also zero path acceleration at both ends")
+    parser.add_argument("--max-base-force", type=float, default=None, metavar="N",
+                        help="limit on the base force |F0| every plan keeps [N] (0: none; default: config)")
+    parser.add_argument("--max-base-moment", type=float, default=None, metavar="NM",
+                        help="limit on the base moment |N0| every plan keeps [N m] (0: none; default: config)")
     parser.add_argument("--out", type=Path, default=Path("out"), metavar="DIR",
                         help="output folder (default: out/)")
     parser.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
@@ -152,10 +164,10 @@ COLUMNS = (
 )
 
 
-def summary_row(plan) -> list[str]:
+def summary_row(plan, label: str | None = None) -> list[str]:
     s = plan.summary
     return [
-        plan.method, plan.cost,
+        label or plan.method, plan.cost,
         _fmt(s.peak_force, ".4g"), _fmt(s.rms_force, ".4g"), _fmt(s.peak_moment, ".4g"), _fmt(s.rms_moment, ".4g"),
         f"{_fmt(s.cost_integral, '.5g')} {INTEGRAL_UNITS.get(plan.cost, '')}".strip(),
         str(s.impulse_count), _fmt(s.max_impulse_force), _fmt(s.max_impulse_moment),
@@ -164,9 +176,9 @@ def summary_row(plan) -> list[str]:
     ]
 
 
-def format_table(plans) -> str:
-    """The summary table: a header line, a rule, one line per plan."""
-    rows = [summary_row(p) for p in plans]
+def format_table(plans, labels=None) -> str:
+    """The summary table: a header line, a rule, one line per plan (``labels``: first column, default the method)."""
+    rows = [summary_row(p, label) for p, label in zip(plans, labels or [None] * len(plans))]
     widths = [max(len(name), *(len(r[i]) for r in rows)) if rows else len(name)
               for i, (name, _) in enumerate(COLUMNS)]
 
@@ -184,11 +196,15 @@ def format_table(plans) -> str:
 
 
 def run(argv) -> int:
+    from dataclasses import replace  # noqa: PLC0415
+
     from .core import config, cost as cost_module, planner, problem as problem_module  # noqa: PLC0415
+    from .core.path.timing import TIMING_LAWS  # noqa: PLC0415
+    from .core.timing.planning import check_timing  # noqa: PLC0415
 
     methods_known = tuple(planner.METHODS)
     costs_known = tuple(cost_module.COST_CASES)
-    args = build_parser(methods_known, costs_known).parse_args(argv)
+    args = build_parser(methods_known, costs_known, TIMING_LAWS).parse_args(argv)
     methods = _names(args.method or list(methods_known), methods_known, "method")
     costs = _names(args.cost or list(costs_known), costs_known, "cost")
 
@@ -206,6 +222,27 @@ def run(argv) -> int:
     _override(config, params, "time_step", "--time-step", args.time_step)
     _override(config, params, "goal", "--goal", args.goal)
     _override(config, params, "start_positions", "--start-positions", args.start_positions)
+    _override(config, params, "max_base_force", "--max-base-force", args.max_base_force)
+    _override(config, params, "max_base_moment", "--max-base-moment", args.max_base_moment)
+    if args.timing_zero_end_acceleration:
+        params["timing_zero_end_acceleration"] = True
+    timings = _names(args.timing, TIMING_LAWS, "timing") if args.timing else [params["timing"]]
+    runs, skipped = [], []  # (timing, method) pairs to plan, and those no timing of them supports
+    for timing in timings:
+        for method in methods:
+            try:
+                check_timing(method, timing)
+            except PlanningError as exc:
+                if args.method and len(timings) == 1:  # asked for exactly this: say why not
+                    raise UsageError(_one_line(exc)) from None
+                skipped.append(f"{method}/{timing}")
+                continue
+            runs.append((timing, method))
+    if not runs:
+        raise UsageError(f"none of the methods {', '.join(methods)} plans under timing {', '.join(timings)}")
+    if skipped and not args.quiet:
+        print(f"{PROG}: note: skipped {', '.join(skipped)} (those timings plan with fixed, or fixed and global only)",
+              file=sys.stderr)
     try:
         chain = config.build_chain(params)
         settings = config.build_settings(params)
@@ -226,36 +263,45 @@ def run(argv) -> int:
     # Method-independent problems (bad start, goal, timing) fail here once, not once per method.
     problem = problem_module.PlanningProblem(
         chain, start, params["goal"], params["duration"], params["max_acceleration"],
-        tuple(params["robot.redundant_joints"]), settings)
-    problem.path()
+        tuple(params["robot.redundant_joints"]), replace(settings, timing="cycloid"))
+    if "cycloid" in timings:
+        problem.path()
 
     from .export import write_csv, write_json  # noqa: PLC0415
 
     started = time.perf_counter()
-    results: dict[str, dict] = {}
+    results: dict[str, dict] = {}  # label ("global", "fixed/optimal") -> {case: plan}
     failures = []
     written = []
-    for method in methods:
-        progress(f"planning {method} ({', '.join(costs)}) ...")
+    for timing, method in runs:
+        label = method if timing == "cycloid" else f"{method}/{timing}"
+        progress(f"planning {label} ({', '.join(costs)}) ...")
+        timed = replace(problem, settings=replace(problem.settings, timing=timing))
         try:
             if "combined" in costs:
-                plans = planner.plan_cases(problem, method, tuple(costs))
+                plans = planner.plan_cases(timed, method, tuple(costs))
             else:
-                plans = {c: planner.plan(problem, method, c) for c in costs}
+                plans = {c: planner.plan(timed, method, c) for c in costs}
         except PlanningError as exc:
-            failures.append((method, exc.code, _one_line(exc)))
+            failures.append((label, exc.code, _one_line(exc)))
             continue
-        results[method] = plans
+        results[label] = plans
         for case, plan in plans.items():
-            stem = out_dir / f"{method}_{case}"
+            stem = out_dir / (f"{method}_{case}" if timing == "cycloid" else f"{method}_{timing}_{case}")
             written += [write_csv(plan, stem.with_suffix(".csv")), write_json(plan, stem.with_suffix(".json"))]
     if results and not args.no_plots:
         progress("drawing figures ...")
-        from .figures import write_figures  # noqa: PLC0415
+        from .figures import write_figures, write_timing_figures  # noqa: PLC0415
 
-        written += write_figures(results, out_dir)
+        cycloid_runs = {label: plans for label, plans in results.items() if "/" not in label}
+        if cycloid_runs:
+            written += write_figures(cycloid_runs, out_dir)
+        by_timing = {timing: results[label] for timing in timings
+                     for label in (["fixed"] if timing == "cycloid" else [f"fixed/{timing}"]) if label in results}
+        written += write_timing_figures(by_timing, out_dir)
     if results:
-        print(format_table([plan for plans in results.values() for plan in plans.values()]))
+        labels = [label for label, plans in results.items() for _ in plans]
+        print(format_table([plan for plans in results.values() for plan in plans.values()], labels))
         print(f"\nwrote {len(written)} files to {out_dir} in {time.perf_counter() - started:.1f} s")
     if failures:
         codes = {code for _, code, _ in failures}

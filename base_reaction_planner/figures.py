@@ -10,7 +10,9 @@ baseline) one set of six PNGs is drawn:
 * ``fig9_q1_case3_<method>.png``: the redundant joint(s) of Case 3 (combined)
 
 and, when two methods or more are given, ``compare_methods_<case>.png``: |F0|
-and |N0| of every method for one cost case on shared axes.
+and |N0| of every method for one cost case on shared axes. For plans of one
+method under several speed laws (``timing``), ``timing_laws_<case>.png``
+shows s(t), ṡ(t), s̈(t), |F0|(t) and |N0|(t) of each law on shared axes.
 
 The baselines (``fixed``, ``pinv``; their motion does not depend on the cost
 case) are drawn on the same axes, dashed grey. A plan whose redundant-joint
@@ -33,7 +35,7 @@ from matplotlib.figure import Figure
 
 __all__ = [
     "BASELINE_METHODS", "DEFAULT_FOOTNOTE", "comparison_figure", "figure4", "figure5", "figure6", "figure7",
-    "figure8", "figure9", "write_figures",
+    "figure8", "figure9", "timing_figure", "write_figures", "write_timing_figures",
 ]
 
 BASELINE_METHODS = ("fixed", "pinv")
@@ -320,4 +322,72 @@ def write_figures(plans_by_method_and_case: dict, out_dir, footnote: str = DEFAU
                 path = out_dir / f"compare_methods_{case}.png"
                 comparison_figure(by_method, case, footnote).savefig(path, dpi=_DPI)
                 written.append(path)
+    return written
+
+
+TIMING_COLORS = {"cycloid": "0.35", "optimal": "tab:blue", "min_peak": "tab:red", "time_optimal": "tab:green"}
+_INTEGRAL_UNITS = {"force": "N² s", "moment": "N² m² s", "combined": "s"}
+
+
+def timing_figure(plans_by_timing: dict, case: str, footnote: str = DEFAULT_FOOTNOTE) -> Figure:
+    """s, ṡ, s̈ of each plan's speed law and the |F0|, |N0| it causes, on shared time axes.
+
+    The law curves are the law itself on a fine time grid; |F0| and |N0| are
+    the plans' own output samples (RNEA of the sampled motion), with the
+    base-wrench limits of the request as dashed lines.
+    """
+    fig = Figure(figsize=(_SIZE[0], 10.5), dpi=_DPI)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(5, 1, sharex=True)
+    duration = 0.0
+    limits = {}
+    for timing, plan in plans_by_timing.items():
+        law = plan.problem.path().timing
+        fine = np.linspace(0.0, law.duration, 4001)
+        s, sd, sdd = (np.atleast_1d(x) for x in law.evaluate(fine))
+        summary = plan.summary
+        label = (f"{timing}: T = {plan.time[-1]:.4g} s, J = {summary.cost_integral:.5g} "
+                 f"{_INTEGRAL_UNITS.get(case, '')},\n  peak |F0| = {summary.peak_force:.4g} N, "
+                 f"peak |N0| = {summary.peak_moment:.4g} N m")
+        style = {"color": TIMING_COLORS.get(timing), "linewidth": 1.6}
+        for ax, x, y in ((axes[0], fine, s), (axes[1], fine, sd), (axes[2], fine, sdd),
+                         (axes[3], plan.time, np.linalg.norm(plan.base_force, axis=1)),
+                         (axes[4], plan.time, np.linalg.norm(plan.base_moment, axis=1))):
+            ax.plot(x, y, label=label if ax is axes[0] else None, **style)
+        duration = max(duration, float(plan.time[-1]))
+        settings = plan.problem.settings
+        for k, value in ((3, settings.max_base_force), (4, settings.max_base_moment)):
+            if value > 0.0:
+                limits[k] = value
+    for k, value in limits.items():
+        axes[k].axhline(value, color="k", linestyle=(0, (4, 3)), linewidth=1.0,
+                        label=("max_base_force" if k == 3 else "max_base_moment") + f" {value:g}")
+        axes[k].legend(fontsize=8, loc="upper right")
+    for ax, name in zip(axes, ("s [m]", "ṡ [m/s]", "s̈ [m/s²]", "|F0| [N]", "|N0| [N m]")):
+        ax.set_ylabel(name)
+        ax.grid(True, alpha=0.3)
+        ax.set_xlim(-0.01 * duration, 1.01 * duration)
+    for ax in axes[3:]:
+        ax.set_ylim(bottom=0.0)
+    axes[-1].set_xlabel("time t [s]")
+    method = next(iter(plans_by_timing.values())).method
+    axes[0].set_title(f"Speed laws along the line, method '{method}', cost case '{case}' "
+                      f"({CASE_LABELS.get(case, case)})")
+    _legend(axes[0])
+    fig.subplots_adjust(left=0.08, right=0.66, bottom=0.06, top=0.96, hspace=0.1)
+    fig.text(0.01, 0.01, footnote, fontsize=7, color="0.4")
+    return fig
+
+
+def write_timing_figures(plans_by_timing_and_case: dict, out_dir, footnote: str = DEFAULT_FOOTNOTE) -> list[Path]:
+    """``timing_laws_<case>.png`` for ``{timing: {case: Plan}}`` (one method), where two timings or more exist."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for case in CASES:
+        by_timing = {timing: cases[case] for timing, cases in plans_by_timing_and_case.items() if case in cases}
+        if len(by_timing) > 1:
+            path = out_dir / f"timing_laws_{case}.png"
+            timing_figure(by_timing, case, footnote).savefig(path, dpi=_DPI)
+            written.append(path)
     return written

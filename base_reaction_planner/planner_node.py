@@ -60,6 +60,7 @@ from .core import config, cost as cost_module, planner
 from .core.errors import PlanningError
 from .core.problem import PlanningProblem
 from .core.redundancy import JointSplit
+from .core.timing.planning import check_timing, cycloid_problem
 
 SERVICE_NAME = 'plan_point_to_point'
 WRENCH_TOPIC = 'base_wrench'
@@ -142,6 +143,10 @@ def validate_parameters(params: dict) -> None:
             f"parameter 'cost' must be one of {', '.join(cost_module.COST_CASES)}, got {params['cost']!r}")
     if len(params['goal']) != 3:
         raise config.ConfigError(f"parameter 'goal' needs 3 values, got {len(params['goal'])}")
+    try:
+        check_timing(params['method'], params['timing'])
+    except PlanningError as exc:
+        raise config.ConfigError(f"parameters 'method' and 'timing': {exc}") from None
     if len(params['start_positions']) != chain.dof:
         raise config.ConfigError(
             f"parameter 'start_positions' needs {chain.dof} values (one per joint of robot.joint_names: "
@@ -275,9 +280,10 @@ class PlannerNode(Node):
             plan = planner.plan(resolved.problem, resolved.method, resolved.cost)
             planning_time = time.perf_counter() - started
             baseline, baseline_error = plan, ''
-            if resolved.method != 'fixed':
-                try:
-                    baseline = planner.plan(resolved.problem, 'fixed', resolved.cost, weights=plan.weights)
+            if resolved.method != 'fixed' or resolved.problem.settings.timing != 'cycloid':
+                try:  # the cycloid `fixed` plan of the same duration, without base-wrench limits
+                    baseline = planner.plan(cycloid_problem(resolved.problem, plan.time[-1]), 'fixed', resolved.cost,
+                                            weights=plan.weights)
                 except PlanningError as exc:
                     baseline, baseline_error = None, str(exc)
             conv.fill_response(response, resolved, plan, baseline, planning_time, baseline_error)

@@ -24,7 +24,7 @@ velocities and accelerations of the arm's size at every point, no efforts.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from builtin_interfaces.msg import Duration, Time
@@ -33,8 +33,10 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from .core import config, cost as cost_module, planner
 from .core.errors import InvalidRequest, InvalidStartState, PlanningError
+from .core.path.timing import TIMING_LAWS
 from .core.plan import Plan
 from .core.problem import PlanningProblem
+from .core.timing.planning import check_timing
 
 FLOAT_EPSILON = float(np.finfo(np.float32).eps)
 """``std::numeric_limits<float>::epsilon()``: the JointTrajectoryController (Jazzy)
@@ -167,6 +169,12 @@ def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
     method = request.method or params['method']
     if method not in planner.METHODS:
         raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(planner.METHODS)}")
+    timing = request.timing or params['timing']
+    if timing not in TIMING_LAWS:
+        raise InvalidRequest(f"unknown timing {timing!r}; known timings: {', '.join(TIMING_LAWS)}")
+    check_timing(method, timing)
+    max_base_force = _time_field('max_base_force', request.max_base_force, params, 'N')
+    max_base_moment = _time_field('max_base_moment', request.max_base_moment, params, 'N m')
 
     if start_values:
         if len(start_values) != len(names):
@@ -181,7 +189,8 @@ def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
     if goal == [0.0, 0.0, 0.0]:
         goal = list(params['goal'])
 
-    settings = config.build_settings(params, time_step)
+    settings = replace(config.build_settings(params, time_step), timing=timing, max_base_force=max_base_force,
+                       max_base_moment=max_base_moment)
     problem = PlanningProblem(chain, start, np.array(goal), duration, max_acceleration,
                               tuple(params['robot.redundant_joints']), settings)
     return ResolvedRequest(problem, method, cost, source)
@@ -301,6 +310,7 @@ def fill_response(response, resolved: ResolvedRequest, plan: Plan, baseline: Pla
     response.rms_moment = float(s.rms_moment)
     response.cost_integral = float(s.cost_integral)
     response.planning_time = float(planning_time)
+    response.duration = float(plan.time[-1])
     if baseline is not None:
         b = baseline.summary
         response.baseline_peak_force = float(b.peak_force)
@@ -314,6 +324,9 @@ def fill_response(response, resolved: ResolvedRequest, plan: Plan, baseline: Pla
         f'{len(plan.time)} points over {plan.time[-1]:g} s; peak |F0| {s.peak_force:.6g} N, '
         f'peak |N0| {s.peak_moment:.6g} N m, cost integral {s.cost_integral:.6g}'
     ]
+    timing = resolved.problem.settings.timing
+    if timing != 'cycloid':
+        parts.append(f'timing {timing}: duration {plan.time[-1]:.6g} s')
     if baseline is not None:
         parts.append(f'baseline (fixed): peak |F0| {baseline.summary.peak_force:.6g} N, '
                      f'peak |N0| {baseline.summary.peak_moment:.6g} N m, '

@@ -61,4 +61,8 @@ base_reaction_planner:
     global_max_intervals: 128
     global_tolerance: 1.0e-4                     # relative change of J that ends refinement
     global_zero_end_acceleration: false          # true: reaction also zero at both ends (converges slowly)
+    timing: cycloid                              # cycloid | optimal | min_peak | time_optimal (docs/timing.md)
+    timing_zero_end_acceleration: false          # optimised laws: path acceleration also zero at both ends
+    max_base_force: 0.0                          # limit on |F0| every plan keeps [N]; 0: none
+    max_base_moment: 0.0                         # limit on |N0| every plan keeps [N m]; 0: none
     wrench_publish_mode: realtime                # realtime | burst

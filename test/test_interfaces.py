@@ -33,6 +33,9 @@ REQUEST_FIELDS = {
     'time_step': 'double',
     'cost': 'string',
     'method': 'string',
+    'timing': 'string',
+    'max_base_force': 'double',
+    'max_base_moment': 'double',
 }
 
 RESPONSE_FIELDS = {
@@ -51,6 +54,7 @@ RESPONSE_FIELDS = {
     'baseline_peak_force': 'double',
     'baseline_peak_moment': 'double',
     'baseline_cost_integral': 'double',
+    'duration': 'double',
 }
 
 ERROR_CODES = (
@@ -86,12 +90,19 @@ def test_response_fields_and_types(srv):
     assert srv.Response.get_fields_and_field_types() == RESPONSE_FIELDS
 
 
+def test_fields_added_later_come_last(srv):
+    # Issue 11's fields were appended at the end of each part, so older clients' field order holds.
+    assert list(srv.Request.get_fields_and_field_types())[-3:] == ['timing', 'max_base_force', 'max_base_moment']
+    assert list(srv.Response.get_fields_and_field_types())[-1] == 'duration'
+
+
 def test_request_defaults_mean_use_the_parameters(srv):
     req = srv.Request()
     assert list(req.start_positions) == []
     assert (req.goal.x, req.goal.y, req.goal.z) == (0.0, 0.0, 0.0)
     assert req.duration == req.max_acceleration == req.time_step == 0.0
-    assert req.cost == req.method == ''
+    assert req.cost == req.method == req.timing == ''
+    assert req.max_base_force == req.max_base_moment == 0.0
 
 
 def test_response_defaults(srv):

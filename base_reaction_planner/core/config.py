@@ -17,6 +17,7 @@ from .model.chain import PRISMATIC, REVOLUTE, Inertial, JointLimits, SerialChain
 from .model.dh import DHRow, dh_chain
 from .cost import COST_CASES
 from .path.cycloid import ROOTS
+from .path.timing import TIMING_LAWS
 from .model.transforms import translation, xyz_rpy_transform
 from .planner import DEFAULT_METHOD, METHODS
 from .problem import STEP_SOLVERS, HookeJeevesOptions, PlannerSettings
@@ -91,6 +92,15 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
                   low=1e-12, high=1.0),
     ParameterSpec("global_zero_end_acceleration", False, "bool",
                   "global method: also zero joint accelerations (and so base reaction) at both ends"),
+    ParameterSpec("timing", "cycloid", "str", "default speed law along the line: the report's cycloid, or optimised "
+                  "for the base (optimal: least integral cost; min_peak: least peak; time_optimal: fastest within "
+                  "the limits)", choices=TIMING_LAWS),
+    ParameterSpec("timing_zero_end_acceleration", False, "bool",
+                  "optimised speed laws: also zero path acceleration (and so base reaction) at both ends"),
+    ParameterSpec("max_base_force", 0.0, "float", "default limit on the base force |F0| every plan keeps [N]; 0: none",
+                  low=0.0, high=1e9),
+    ParameterSpec("max_base_moment", 0.0, "float", "default limit on the base moment |N0| every plan keeps [N m]; "
+                  "0: none", low=0.0, high=1e9),
     ParameterSpec("wrench_publish_mode", "realtime", "str", "base_wrench playback: realtime or burst (node only)",
                   choices=PUBLISH_MODES),
 )
@@ -246,4 +256,8 @@ def build_settings(params: dict, time_step: float | None = None) -> PlannerSetti
         global_max_intervals=params["global_max_intervals"],
         global_tolerance=params["global_tolerance"],
         global_zero_end_acceleration=params["global_zero_end_acceleration"],
+        timing=params["timing"],
+        timing_zero_end_acceleration=params["timing_zero_end_acceleration"],
+        max_base_force=params["max_base_force"],
+        max_base_moment=params["max_base_moment"],
     )
