@@ -6,7 +6,7 @@
 #   make test    lint, then pytest
 #   make lint    ruff
 #   make run     start the planner node with config/nasa_4dof.yaml
-#   make demo    tools/demo.py          make bench   benchmarks/run.py + service_call.py
+#   make demo    tools/demo.py          make bench   benchmarks/run.py + service_call.py + timing.py
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
 
@@ -106,6 +106,7 @@ demo: $(STAMP_PKG)
 bench: $(STAMP_PKG)
 	$(VPY) benchmarks/run.py
 	$(VPY) benchmarks/service_call.py
+	$(VPY) benchmarks/timing.py
 
 # What every recipe here sees (test/test_network_env.py checks it).
 ros-env:

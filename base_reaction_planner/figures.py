@@ -360,9 +360,10 @@ def timing_figure(plans_by_timing: dict, case: str, footnote: str = DEFAULT_FOOT
             if value > 0.0:
                 limits[k] = value
     for k, value in limits.items():
-        axes[k].axhline(value, color="k", linestyle=(0, (4, 3)), linewidth=1.0,
-                        label=("max_base_force" if k == 3 else "max_base_moment") + f" {value:g}")
-        axes[k].legend(fontsize=8, loc="upper right")
+        name = "max_base_force" if k == 3 else "max_base_moment"
+        axes[k].axhline(value, color="k", linestyle=(0, (4, 3)), linewidth=1.0)
+        axes[k].annotate(f"{name} {value:g} (time_optimal's limit)", (1.0, value), xycoords=("axes fraction", "data"),
+                         xytext=(4, 0), textcoords="offset points", va="center", fontsize=8)
     for ax, name in zip(axes, ("s [m]", "ṡ [m/s]", "s̈ [m/s²]", "|F0| [N]", "|N0| [N m]")):
         ax.set_ylabel(name)
         ax.grid(True, alpha=0.3)

@@ -32,7 +32,7 @@ from ..path.timing import TIMING_LAWS
 from ..plan import Plan, assemble
 from ..problem import PlanningProblem
 from .coefficients import HeldRedundant, RedundantPath, SplineRedundant
-from .laws import PEAK_SEGMENTS, TimingSolution, TimingSolverError, solve_min_peak, solve_optimal, solve_time_optimal
+from .laws import OPTIMAL_SEGMENTS, PEAK_SEGMENTS, TimingSolution, TimingSolverError, solve_min_peak, solve_optimal, solve_time_optimal
 
 TIMING_METHODS = {"optimal": ("fixed", "global"), "min_peak": ("fixed",), "time_optimal": ("fixed",)}
 """Methods each optimised timing applies to (``cycloid``: all)."""
@@ -143,8 +143,8 @@ def _global_optimal(problem: PlanningProblem, weights: CostWeights, cost: str, c
     """Alternate the timing (q_r(s) held) and ``global`` (timing held); keep the best plan."""
     distance = float(np.linalg.norm(problem.goal - problem.start_point))
     red = list(problem.split().redundant)
-    try:
-        solution = solve_optimal(problem, weights)
+    try:  # the first law only seeds global's path: a coarser grid does (J is second order in it)
+        solution = solve_optimal(problem, weights, segments=OPTIMAL_SEGMENTS // 2)
     except TimingSolverError as exc:
         plan = plan_global(cycloid_problem(problem, limits=True), weights, cost, combined)
         return replace(plan, notes=plan.notes + (f"{exc}; planned with the cycloid instead",))
