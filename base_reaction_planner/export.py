@@ -6,7 +6,7 @@ JSON (:func:`plan_to_dict`, :func:`write_json`): one object ::
      "points": [{"t", "positions", "velocities", "accelerations"}, ...],
      "base_wrench": [{"t", "force": [x, y, z], "torque": [x, y, z]}, ...],
      "start_positions", "goal", "duration", "max_acceleration",
-     "method", "cost", "summary": {...},
+     "method", "cost", "timing", "summary": {...},
      "executable", "notes", "weights": {"force", "moment"},
      "jumps": [{"t", "velocity_before", "velocity_after", "impulse_force", "impulse_moment"}, ...]}
 
@@ -95,6 +95,7 @@ def plan_to_dict(plan) -> dict:
         "max_acceleration": _plain(problem.max_acceleration),
         "method": str(plan.method),
         "cost": str(plan.cost),
+        "timing": str(problem.settings.timing),
         "summary": _plain(plan.summary.as_dict()),
         "executable": bool(plan.executable),
         "notes": [str(n) for n in plan.notes],

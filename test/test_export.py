@@ -16,7 +16,7 @@ from base_reaction_planner.core import config, planner, problem as problem_modul
 
 TOP_KEYS = {
     "joint_names", "base_frame", "points", "base_wrench", "start_positions", "goal", "duration",
-    "max_acceleration", "method", "cost", "summary", "executable", "notes", "weights", "jumps",
+    "max_acceleration", "method", "cost", "timing", "summary", "executable", "notes", "weights", "jumps",
 }
 POINT_KEYS = {"t", "positions", "velocities", "accelerations"}
 WRENCH_KEYS = {"t", "force", "torque"}

@@ -173,14 +173,17 @@ def test_cli_plans_every_timing_for_fixed_and_draws_the_timing_figure(tmp_path, 
 
 
 def test_cli_time_optimal_with_a_force_limit(tmp_path, capsys):
+    import json
+
     code = cli.main(['--method', 'fixed', '--cost', 'force', '--timing', 'time_optimal', '--max-base-force', '10',
                      '--out', str(tmp_path), '--no-plots'])
     out, err = capsys.readouterr()
     assert code == 0, err
-    import json
 
     data = json.loads((tmp_path / 'fixed_time_optimal_force.json').read_text())
-    assert data['points'][-1]['t'] == pytest.approx(1.9004, abs=1e-4)
+    assert data['points'][-1]['t'] == data['duration'] == pytest.approx(1.9004, abs=1e-4)
+    assert data['timing'] == 'time_optimal'
+    assert max(math.hypot(*w['force']) for w in data['base_wrench']) <= 10.0 * 1.001
 
 
 def test_cli_unsupported_pair_is_a_usage_error_and_skips_are_noted(tmp_path, capsys):
