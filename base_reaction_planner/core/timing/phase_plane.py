@@ -79,6 +79,8 @@ class Bound:
     gram: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        if self.scale not in SCALINGS:
+            raise ValueError(f"scale must be one of {SCALINGS}, got {self.scale!r}")
         object.__setattr__(self, "gram", np.einsum("kdi,kdj->kij", self.gain, self.gain))
 
     def values(self, beta: np.ndarray) -> np.ndarray:
@@ -345,10 +347,6 @@ class TimingProgram:
     def duration(self, beta: np.ndarray) -> float:
         root = np.sqrt(beta)
         return float(np.sum(self.maps.gamma * self.ds / (root[:-1] + root[1:])))
-
-    def segment_times(self, beta: np.ndarray) -> np.ndarray:
-        root = np.sqrt(beta)
-        return self.maps.gamma * self.ds / (root[:-1] + root[1:])
 
     def duration_local(self, z: np.ndarray) -> Local:
         beta, _ = self.split(z)
