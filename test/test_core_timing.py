@@ -34,7 +34,8 @@ from timing_oracle import PathOracle
 
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import FORCE
-from base_reaction_planner.core.errors import InfeasibleTiming, InvalidRequest, JointLimitViolation
+from base_reaction_planner.core.errors import (GoalUnreachable, InfeasibleTiming, InvalidRequest, JointLimitViolation,
+                                               SingularPath)
 from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.path.phase_plane_law import PhasePlaneLaw
 from base_reaction_planner.core.timing import barrier, laws
@@ -481,3 +482,13 @@ def test_seven_joint_chain_plans_under_every_optimised_timing():
         redundant = [problem.chain.joint_names.index(n) for n in SEVEN_REDUNDANT]
         np.testing.assert_allclose(plan.positions[:, redundant], np.tile(problem.start_positions[redundant],
                                                                         (plan.time.size, 1)), atol=1e-12)
+
+
+@pytest.mark.parametrize("timing", ["cycloid", "optimal", "min_peak"])
+def test_an_unreachable_goal_at_too_low_an_acceleration_is_a_timing_error_first(timing):
+    """Error precedence: INFEASIBLE_TIMING (kinematic, no IK needed) before GOAL_UNREACHABLE / SINGULAR_PATH."""
+    far = dataclasses.replace(timed(timing), goal=np.array([5.0, 0.0, 0.0]), max_acceleration=0.1)
+    with pytest.raises(InfeasibleTiming):
+        planner.plan(far, "fixed", "force")
+    with pytest.raises((GoalUnreachable, SingularPath)):
+        planner.plan(dataclasses.replace(far, max_acceleration=50.0), "fixed", "force")

@@ -162,14 +162,24 @@ def _refusal(setup: _Setup, beta: np.ndarray, message: str) -> PlanningError:
     return error(message.format(binding=text))
 
 
-def _fixed_duration_start(setup: _Setup, duration: float) -> np.ndarray:
-    """A strictly feasible β of duration T, or the refusal (with the shortest duration that would do)."""
-    d, a = setup.distance, setup.limits.max_acceleration
+def check_coverable(problem: PlanningProblem) -> None:
+    """:class:`InfeasibleTiming` unless some rest-to-rest law covers D in T with |s̈| ≤ A (A > 4D/T²).
+
+    Kinematic only, so it comes before the path's IK (error precedence: timing before singular path).
+    """
+    d = float(np.linalg.norm(problem.goal - problem.start_point))
+    a, duration = problem.max_acceleration, problem.duration
     need = 4.0 * d / duration**2
     if need >= a:
         raise InfeasibleTiming(
             f"max_acceleration {a:g} m/s^2 is too low to cover {d:g} m in {duration:g} s with any speed law: "
             f"rest to rest needs at least 4D/T^2 = {need:.6g} m/s^2")
+
+
+def _fixed_duration_start(setup: _Setup, duration: float) -> np.ndarray:
+    """A strictly feasible β of duration T, or the refusal (with the shortest duration that would do)."""
+    d, a = setup.distance, setup.limits.max_acceleration
+    need = 4.0 * d / duration**2
     beta0 = trapezoid(setup.s, duration, need + 0.5 * (a - need))
     if _ratio(setup.bounds, beta0) < 1.0:
         return beta0
@@ -222,6 +232,7 @@ def _run(program: TimingProgram, z0: np.ndarray, duration: float | None) -> Barr
 def solve_optimal(problem: PlanningProblem, weights: CostWeights, redundant: RedundantPath | None = None,
                   segments: int = OPTIMAL_SEGMENTS) -> TimingSolution:
     """The speed law of duration T minimising ∫ wᵀ|W|² dt along the path (q_r held unless ``redundant``)."""
+    check_coverable(problem)
     setup = _Setup(problem, segments, redundant)
     beta0 = _fixed_duration_start(setup, problem.duration)
     cost = IntegralCost.build(setup.coef, setup.maps, wrench_weights(weights))
@@ -235,6 +246,7 @@ def solve_optimal(problem: PlanningProblem, weights: CostWeights, redundant: Red
 def solve_min_peak(problem: PlanningProblem, weights: CostWeights, redundant: RedundantPath | None = None,
                    segments: int = PEAK_SEGMENTS) -> TimingSolution:
     """The speed law of duration T minimising max ‖W‖_w (√(w₁|F₀|² + w₂|N₀|²)) within the limits."""
+    check_coverable(problem)
     setup = _Setup(problem, segments, redundant)
     beta0 = _fixed_duration_start(setup, problem.duration)
     peak = wrench_bound(setup.coef, setup.maps, wrench_weights(weights))
