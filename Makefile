@@ -7,7 +7,7 @@
 #   make lint    ruff
 #   make run     start the planner node with config/nasa_4dof.yaml
 #                (another arm: make run PARAMS=config/space_arm_7dof.yaml URDF=config/space_arm_7dof.urdf)
-#   make demo    tools/demo.py          make bench   benchmarks/run.py + service_call.py
+#   make demo    tools/demo.py          make bench   benchmarks/run.py + service_call.py + timing.py
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
 
@@ -115,6 +115,7 @@ demo: $(STAMP_PKG)
 bench: $(STAMP_PKG)
 	$(VPY) benchmarks/run.py
 	$(VPY) benchmarks/service_call.py
+	$(VPY) benchmarks/timing.py
 
 # What every recipe here sees (test/test_network_env.py checks it).
 ros-env:
