@@ -67,17 +67,38 @@ def _violation(c: np.ndarray) -> float:
     return float(np.sum(np.maximum(c, 0.0)))
 
 
-def _convexified(hessian: np.ndarray) -> np.ndarray:
-    """H + σI with the smallest σ ≥ 0 (in steps of 10) for which Cholesky succeeds."""
+def _convexified(hessian: np.ndarray, active_rows: np.ndarray) -> np.ndarray:
+    """A positive definite model of ∇²L: H + ρ Σ ∇c ∇cᵀ over the active constraints, then + σI if need be.
+
+    At a constrained minimum ∇²L need only be positive definite on the
+    active constraints' null space; the augmented term ρ AᵀA (zero on that
+    space) mends the rest without distorting the model there. The shift σI,
+    which does distort it, is the last resort (far from a solution).
+    """
     scale = max(float(np.max(np.abs(np.diag(hessian)))), 1e-300)
-    shift = 0.0
-    while True:
-        candidate = hessian + shift * np.eye(hessian.shape[0])
+    eye = np.eye(hessian.shape[0])
+
+    def positive(matrix):
         try:
-            np.linalg.cholesky(candidate)
-            return candidate
+            np.linalg.cholesky(matrix)
+            return True
         except np.linalg.LinAlgError:
-            shift = 1e-10 * scale if shift == 0.0 else 10.0 * shift
+            return False
+
+    if positive(hessian):
+        return hessian
+    if active_rows.size:
+        gram = active_rows.T @ active_rows
+        rho = scale / max(float(np.max(np.abs(np.diag(gram)))), 1e-300)
+        for _ in range(6):
+            candidate = hessian + rho * gram
+            if positive(candidate):
+                return candidate
+            rho *= 10.0
+    shift = 1e-10 * scale
+    while not positive(hessian + shift * eye):
+        shift *= 10.0
+    return hessian + shift * eye
 
 
 def _subproblem(hessian, gradient, c, rows, penalty):
@@ -122,7 +143,7 @@ def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOp
     iterations = 0
     while iterations < options.max_iterations:
         iterations += 1
-        model = _convexified(hess)
+        model = _convexified(hess, jac[lam > 0.0])
         diagonal = np.maximum(np.diag(model), 1e-12 * float(np.max(np.diag(model))))
         d, lam_new, lin_violation = _subproblem(model + damping * np.diag(diagonal), g, c, jac, penalty)
         if lam_new.size and lin_violation == 0.0:  # elastic multipliers equal ν itself: no update from them
