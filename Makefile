@@ -29,6 +29,10 @@ ROS_DOMAIN_ID := $(shell echo $$(( $$$$ % 100 + 1 )))
 endif
 export ROS_DOMAIN_ID
 
+# One BLAS thread: the planner's matrices are small, threads only add overhead (the package sets
+# the same default when it is imported before numpy).
+export OPENBLAS_NUM_THREADS ?= 1
+
 PYTHON ?= python3
 VENV := .venv
 VPY := $(VENV)/bin/python

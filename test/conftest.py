@@ -32,6 +32,9 @@ def _set_ros_environment() -> None:
     os.environ.pop('ROS_STATIC_PEERS', None)
     os.environ.pop('ROS_LOCALHOST_ONLY', None)  # deprecated; would only warn
     os.environ['ROS_DOMAIN_ID'] = str(pick_domain_id())
+    # One BLAS thread, as the package itself sets (before numpy is imported by any test module)
+    for variable in ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS'):
+        os.environ.setdefault(variable, '1')
     # ament_index (get_package_share_directory) needs the venv, an ament
     # prefix, on AMENT_PREFIX_PATH; the Makefile sets it, a bare pytest may not.
     if not os.environ.get('AMENT_PREFIX_PATH'):

@@ -15,6 +15,7 @@ from planning_fixtures import report_problem, seven_problem
 
 from base_reaction_planner.core.cost import CostWeights
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
+from base_reaction_planner.core.methods.integral import objective
 from base_reaction_planner.core.methods.integral.objective import IntegralProblem
 from base_reaction_planner.core.methods.integral.planner import gauss_nodes
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
@@ -36,6 +37,7 @@ def _nlp(name: str, limited: bool = False) -> IntegralProblem:
         nlp.upper[6:] = 1.0
         nlp.lower = -nlp.upper
         nlp.upper_rows = nlp.lower_rows = np.arange(6, k)
+        nlp.upper_scale = nlp.lower_scale = np.ones(k - 6)  # the limits are ±1: c is relative already
     return nlp
 
 
@@ -94,12 +96,15 @@ def test_gauss_newton_model_misses_the_curvature_the_exact_hessian_has():
 
 
 @pytest.mark.parametrize("name", sorted(PROBLEMS))
-def test_constraint_jacobian_and_their_curvature_equal_differences(name):
+def test_constraint_jacobian_and_their_curvature_equal_differences(name, monkeypatch):
+    monkeypatch.setattr(objective, "SCREEN", 1e9)  # every node row enters: all of them are checked
     nlp = _nlp(name, limited=True)
     x = _point(nlp, 4)
-    _, _, _, c, jac = nlp.derivatives(x, None, exact=False)
-    mu = np.random.default_rng(5).uniform(0.0, 1.0, size=c.size)
-    f, g, h_mu, _, _ = nlp.derivatives(x, mu, exact=True)
+    _, _, _, c, (index, jac) = nlp.derivatives(x, None, exact=False)
+    np.testing.assert_array_equal(index, np.arange(c.size))
+    mu = np.zeros(c.size)
+    mu[index] = np.random.default_rng(5).uniform(0.0, 1.0, size=index.size)
+    _, _, h_mu, _, _ = nlp.derivatives(x, mu, exact=True)
     _, _, h_0, _, _ = nlp.derivatives(x, None, exact=True)
     h = 1e-6
     jac_fd = np.zeros_like(jac)
@@ -107,11 +112,23 @@ def test_constraint_jacobian_and_their_curvature_equal_differences(name):
     for k in range(x.size):
         e = np.zeros_like(x)
         e[k] = h
-        cp, cm = nlp.values(x + e)[1], nlp.values(x - e)[1]
-        jac_fd[:, k] = (cp - cm) / (2 * h)
-        jp = nlp.derivatives(x + e, None, exact=False)[4]
-        jm = nlp.derivatives(x - e, None, exact=False)[4]
-        hess_c_fd[:, k] = mu @ (jp - jm) / (2 * h)
+        jac_fd[:, k] = (nlp.values(x + e)[1] - nlp.values(x - e)[1])[index] / (2 * h)
+        (index_p, plus), (index_m, minus) = (nlp.derivatives(x + s, None, exact=False)[4] for s in (e, -e))
+        assert np.array_equal(index_p, index) and np.array_equal(index_m, index)
+        hess_c_fd[:, k] = mu[index] @ (plus - minus) / (2 * h)
     assert np.max(np.abs(jac - jac_fd)) <= 1e-6 * np.max(np.abs(jac))
     curvature = h_mu - h_0  # Σ μ ∇²c
     assert np.max(np.abs(curvature - hess_c_fd)) <= 1e-4 * np.max(np.abs(hess_c_fd))
+
+
+def test_only_constraints_near_their_limit_enter_the_subproblems():
+    nlp = _nlp("report", limited=True)
+    x = _point(nlp, 4)
+    _, _, _, c, (index, rows) = nlp.derivatives(x, None, exact=False)
+    nodes = c.size - nlp.hull.shape[0]
+    near = index[index < nodes]
+    assert 0 < near.size < nodes
+    assert np.all(c[near] >= -objective.SCREEN)  # c is relative to each limit
+    far = np.setdiff1d(np.arange(nodes), near)
+    assert np.all(c[far] < -objective.SCREEN)
+    assert rows.shape == (index.size, x.size)

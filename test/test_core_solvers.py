@@ -59,7 +59,7 @@ class _Rosenbrock:
         hess = np.array([[1200.0 * x[0] ** 2 - 400.0 * x[1] + 2.0, -400.0 * x[0]], [-400.0 * x[0], 200.0]])
         if multipliers is not None:
             hess = hess + 2.0 * multipliers[0] * np.eye(2)
-        return f, g, hess, c, np.array([[2.0 * x[0], 2.0 * x[1]], [0.0, 1.0]])
+        return f, g, hess, c, (np.arange(2), np.array([[2.0 * x[0], 2.0 * x[1]], [0.0, 1.0]]))
 
 
 def test_sqp_finds_the_constrained_optimum_and_its_multiplier():
@@ -69,7 +69,7 @@ def test_sqp_finds_the_constrained_optimum_and_its_multiplier():
     assert x @ x == pytest.approx(1.5, abs=1e-8)  # on the circle
     # KKT: ∇f + μ ∇c = 0 with μ ≥ 0 for the circle, 0 for y ≤ 0.9
     problem = _Rosenbrock()
-    _, g, _, _, jac = problem.derivatives(x, None, True)
+    _, g, _, _, (_, jac) = problem.derivatives(x, None, True)
     mu = result.multipliers
     assert mu[0] > 0.0 and mu[1] == 0.0
     np.testing.assert_allclose(g + jac.T @ mu, 0.0, atol=1e-6)
@@ -83,7 +83,7 @@ def test_sqp_stops_at_an_infeasible_stationary_point():
 
         def derivatives(self, x, multipliers, exact):
             f, g, hess, _, _ = super().derivatives(x, None, exact)
-            return f, g, hess, self.values(x)[1], np.array([[-1.0, 0.0], [1.0, 0.0]])
+            return f, g, hess, self.values(x)[1], (np.arange(2), np.array([[-1.0, 0.0], [1.0, 0.0]]))
 
     result = minimise(Infeasible(), np.array([0.0, 0.0]))
     assert not result.converged

@@ -119,16 +119,19 @@ def test_global_keeps_within_every_limit_and_is_no_worse_than_fixed():
     assert plan.summary.cost_integral <= limited_plan("fixed").summary.cost_integral * (1 + 1e-9)
 
 
-def test_without_limits_global_whirls_the_wrist_and_overloads_the_shoulder():
-    """What the limits prevent: J falls to half of fixed's, at speeds, accelerations, efforts the arm cannot give."""
+def test_without_limits_global_whirls_the_wrist():
+    """What the limits prevent: J falls to half of fixed's, at speeds and accelerations the arm cannot give.
+
+    The wrist roll, whose body's centre of mass lies on its axis, cannot change the base force: the
+    optimiser's regularisation keeps it still (it used to drift along that flat direction of J)."""
     free = planner.plan(problem(without_limits(CHAIN), global_intervals=4, global_max_intervals=4), "global", "force")
     fixed = limited_plan("fixed")
     assert free.summary.cost_integral < 0.6 * fixed.summary.cost_integral
     use = usage(free)
-    wrist = [CHAIN.joint_names.index(n) for n in ("wrist_yaw_joint", "wrist_roll_joint")]
-    assert np.all(use["velocity"][wrist] > 1.3), use["velocity"]
-    assert np.all(use["acceleration"][wrist] > 5.0), use["acceleration"]
+    yaw, roll = (CHAIN.joint_names.index(n) for n in ("wrist_yaw_joint", "wrist_roll_joint"))
+    assert use["velocity"][yaw] > 1.3 and use["acceleration"][yaw] > 5.0, use
     assert np.max(use["acceleration"]) > 10.0
+    assert use["velocity"][roll] < 1e-3 and use["acceleration"][roll] < 1e-3, use
     limited = dataclasses.replace(free, problem=dataclasses.replace(free.problem, chain=CHAIN))
     with pytest.raises(JointLimitViolation, match="wrist_yaw_joint to velocity|to acceleration"):
         planner.check_limits(limited)

@@ -5,11 +5,14 @@ Each iteration solves the quadratic model of f with the linearised constraints
 accepts or rejects the step by the ℓ₁ merit function f + ν Σ max(0, c), and
 adapts λ by how well the model predicted the merit's change (Nielsen's rule).
 When the linearised constraints are inconsistent the subproblem is solved in
-its elastic form (Fletcher's Sℓ₁QP). The problem supplies a cheap positive
+a relaxed form (see :func:`_subproblem`). The problem supplies a cheap positive
 semi-definite Hessian model (e.g. Gauss–Newton) and the exact Hessian of the
-Lagrangian; the method uses the cheap one until a step gains little and
-finishes with the exact one (quadratic convergence near a solution). An
-indefinite Hessian is shifted to be positive definite.
+Lagrangian; the method uses the cheap one until a step gains little, then the
+exact one, which near a solution it evaluates only every few steps and updates
+in between by damped BFGS on the gradient of the Lagrangian (Powell), since an
+exact Hessian costs the problem several gradients. An indefinite Hessian is
+made positive definite on the active constraints' normals first, by a shift
+only as a last resort.
 """
 
 from __future__ import annotations
@@ -31,11 +34,13 @@ class SmoothProblem(Protocol):
         """(f, c) at x; raises :class:`EvaluationFailure` where undefined."""
 
     def derivatives(self, x: np.ndarray, multipliers: np.ndarray | None, exact: bool
-                    ) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(f, ∇f, ∇²L, c, ∇c (K, n)) at x, L = f + Σ multipliers·c (None: zero multipliers).
+                    ) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray]]:
+        """(f, ∇f, ∇²L, c (K,), (index, ∇c[index])) at x, L = f + Σ multipliers·c (None: zero multipliers).
 
-        ``exact`` False asks for a cheaper positive semi-definite model of ∇²L
-        (e.g. Gauss–Newton).
+        Only the constraints in ``index`` enter the subproblems: a problem may
+        leave out those far from their bound (the merit function, computed from
+        all of c, still rejects a step that violates one). ``exact`` False asks
+        for a cheaper positive semi-definite model of ∇²L (e.g. Gauss–Newton).
         """
 
 
@@ -46,6 +51,7 @@ class SQPOptions:
     objective_tolerance: float = 1e-9  # stop when the exact model predicts less than this relative gain
     constraint_tolerance: float = 1e-9  # max c accepted as satisfied
     exact_below: float = 1e-3  # switch to the exact Hessian once a step gains less than this, relative
+    exact_every: int = 4  # between exact Hessians, at most this many steps on BFGS updates of the last one
 
 
 @dataclass
@@ -68,16 +74,15 @@ def _violation(c: np.ndarray) -> float:
 
 
 def _convexified(hessian: np.ndarray, active_rows: np.ndarray) -> np.ndarray:
-    """A positive definite model of ∇²L: H + ρ Σ ∇c ∇cᵀ over the active constraints, then + σI if need be.
+    """A positive definite model of ∇²L: H + ρ Σ ∇c ∇cᵀ over the active constraints, then eigenvalues mended.
 
     At a constrained minimum ∇²L need only be positive definite on the
     active constraints' null space; the augmented term ρ AᵀA (zero on that
-    space) mends the rest without distorting the model there. The shift σI,
-    which does distort it, is the last resort (far from a solution).
+    space) mends the rest without distorting the model there. Where ∇²L has
+    negative curvature even so (far from a minimum), those eigenvalues are
+    replaced by their magnitude (a saddle-free Newton model): a shift of all
+    eigenvalues would make every step small.
     """
-    scale = max(float(np.max(np.abs(np.diag(hessian)))), 1e-300)
-    eye = np.eye(hessian.shape[0])
-
     def positive(matrix):
         try:
             np.linalg.cholesky(matrix)
@@ -87,18 +92,20 @@ def _convexified(hessian: np.ndarray, active_rows: np.ndarray) -> np.ndarray:
 
     if positive(hessian):
         return hessian
+    scale = max(float(np.max(np.abs(np.diag(hessian)))), 1e-300)
+    candidate = hessian
     if active_rows.size:
         gram = active_rows.T @ active_rows
         rho = scale / max(float(np.max(np.abs(np.diag(gram)))), 1e-300)
-        for _ in range(6):
+        for _ in range(4):
             candidate = hessian + rho * gram
             if positive(candidate):
                 return candidate
             rho *= 10.0
-    shift = 1e-10 * scale
-    while not positive(hessian + shift * eye):
-        shift *= 10.0
-    return hessian + shift * eye
+    values, vectors = np.linalg.eigh(0.5 * (candidate + candidate.T))
+    floor = 1e-10 * max(float(np.max(np.abs(values))), 1e-300)
+    mended = np.maximum(np.abs(values), floor)
+    return (vectors * mended) @ vectors.T
 
 
 def _subproblem(hessian, gradient, c, rows, penalty):
@@ -126,6 +133,18 @@ def _subproblem(hessian, gradient, c, rows, penalty):
     return d, result.multipliers[:c.size], _violation(c + rows @ d)
 
 
+def _bfgs(hessian: np.ndarray, step: np.ndarray, change: np.ndarray) -> np.ndarray:
+    """Powell's damped BFGS update of a Hessian model for a step and the change of ∇L over it."""
+    hs = hessian @ step
+    shs = float(step @ hs)
+    if shs <= 0.0:
+        return hessian
+    sy = float(step @ change)
+    theta = 1.0 if sy >= 0.2 * shs else 0.8 * shs / (shs - sy)
+    r = theta * change + (1.0 - theta) * hs
+    return hessian - np.outer(hs, hs) / shs + np.outer(r, r) / float(step @ r)
+
+
 def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOptions(),
              multipliers: np.ndarray | None = None, exact: bool = False,
              on_iteration: Callable | None = None) -> SQPResult:
@@ -136,6 +155,7 @@ def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOp
     x = np.array(x0, dtype=float)
     f, g, hess, c, jac = problem.derivatives(x, multipliers, exact)
     lam = np.zeros(c.size) if multipliers is None else np.array(multipliers, dtype=float)
+    age = 0  # steps since the exact Hessian was evaluated
     damping, growth = options.damping, 2.0
     penalty = 1.0
     history = [(f, float(np.max(c, initial=0.0)))]
@@ -143,17 +163,20 @@ def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOp
     iterations = 0
     while iterations < options.max_iterations:
         iterations += 1
-        model = _convexified(hess, jac[lam > 0.0])
+        index, rows = jac
+        model = _convexified(hess, rows[lam[index] > 0.0])
         diagonal = np.maximum(np.diag(model), 1e-12 * float(np.max(np.diag(model))))
-        d, lam_new, lin_violation = _subproblem(model + damping * np.diag(diagonal), g, c, jac, penalty)
-        if lam_new.size and lin_violation == 0.0:  # elastic multipliers equal ν itself: no update from them
+        d, lam_rows, lin_violation = _subproblem(model + damping * np.diag(diagonal), g, c[index], rows, penalty)
+        lam_new = np.zeros(c.size)
+        lam_new[index] = lam_rows
+        if lam_new.size and lin_violation == 0.0:  # relaxed multipliers scale with ν itself: no update from them
             penalty = max(penalty, 1.5 * float(np.max(lam_new)))
         violation = _violation(c)
         predicted = -(g @ d + 0.5 * d @ model @ d) + penalty * (violation - lin_violation)
         feasible = max(float(np.max(c, initial=0.0)), 0.0) <= options.constraint_tolerance
         if predicted <= options.objective_tolerance * max(abs(f) + penalty * violation, 1e-300):
-            if not exact:  # the cheap model has nothing left to give: finish with the exact one
-                exact = True
+            if not exact or age > 0:  # the cheap or updated model has nothing left: judge with the exact one
+                exact, age = True, 0
                 f, g, hess, c, jac = problem.derivatives(x, lam, exact)
                 continue
             if damping <= 1e-2:  # a stationary point of the merit: optimal if feasible, else infeasible
@@ -167,12 +190,23 @@ def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOp
         merit = f + penalty * violation
         ratio = (merit - merit_trial) / predicted if predicted > 0.0 else -np.inf
         if ratio >= 1e-3:
+            gain = (merit - merit_trial) / max(abs(merit), 1e-300)
+            was_exact = exact
+            exact = exact or (gain < options.exact_below and feasible)
+            update = was_exact and ratio > 0.5 and age + 1 < options.exact_every
+            lagrangian_before = g + rows.T @ lam_new[index]
             x = x + d
             lam = lam_new
-            gain = (merit - merit_trial) / max(abs(merit), 1e-300)
-            exact = exact or (gain < options.exact_below and feasible)
-            f, g, hess, c, jac = problem.derivatives(x, lam, exact)
-            damping *= max(1.0 / 3.0, 1.0 - (2.0 * min(ratio, 1.0) - 1.0) ** 3)
+            if update:  # BFGS on the last model instead of a new exact Hessian
+                f, g, _, c, jac = problem.derivatives(x, lam, False)
+                index_new, rows_new = jac
+                change = g + rows_new.T @ lam[index_new] - lagrangian_before
+                hess, age = _bfgs(hess, d, change), age + 1
+            else:
+                f, g, hess, c, jac = problem.derivatives(x, lam, exact)
+                age = 0
+            # Nielsen's rule, but a model that predicts well (ratio near 1) is trusted ten times more at once
+            damping *= 0.1 if abs(ratio - 1.0) < 0.1 else max(1.0 / 3.0, 1.0 - (2.0 * min(ratio, 1.0) - 1.0) ** 3)
             growth = 2.0
             history.append((f, float(np.max(c, initial=0.0))))
             if on_iteration is not None:
@@ -180,6 +214,9 @@ def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOp
         else:
             damping *= growth
             growth *= 2.0
+            if age > 0:  # a poor prediction from an updated model: take the exact one at this point
+                f, g, hess, c, jac = problem.derivatives(x, lam, True)
+                age = 0
             if damping > 1e12:
                 break
     return SQPResult(x, f, c, lam, converged, iterations, history)

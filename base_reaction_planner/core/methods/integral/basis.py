@@ -50,6 +50,8 @@ class SplineBasis:
     accelerations: np.ndarray  # (N, size) [1/s²]
     window_start: np.ndarray  # (N,) first free function that may be non-zero at t_n
     zero_end_acceleration: bool
+    knots: np.ndarray  # the clamped knot vector
+    reduction: np.ndarray  # E (full × size): full coefficients = E Θ
 
     WIDTH = DEGREE + 1
 
@@ -72,7 +74,7 @@ class SplineBasis:
         first = 3 if zero_end_acceleration else 2
         size = reduction.shape[1]
         start = np.clip(interval - first, 0, max(size - cls.WIDTH, 0))
-        return cls(breaks, values, rates, accelerations, start, zero_end_acceleration)
+        return cls(breaks, values, rates, accelerations, start, zero_end_acceleration, knots, reduction)
 
     @property
     def size(self) -> int:
@@ -113,6 +115,29 @@ class SplineBasis:
             block = blocks[starts == start].sum(axis=0)
             out[start:start + width, :, start:start + width, :] += block
         return out.reshape(self.size * r, self.size * r)
+
+    def control_points(self, order: int) -> tuple[np.ndarray, np.ndarray]:
+        """(M, times): the control points of the order-th derivative of q_r − q_r(0) are M Θ, at their
+        Greville abscissae ``times`` [s]. A B-spline lies in the convex hull of its control points, so
+        bounds on M Θ bound the derivative at every t, not only at samples."""
+        p = DEGREE
+        knots = self.knots
+        matrix = self.reduction
+        for k in range(order):
+            degree = p - k
+            inner = knots[k + 1:knots.size - k - 1]
+            n = matrix.shape[0]
+            span = inner[degree:degree + n - 1] - inner[:n - 1]
+            diff = np.zeros((n - 1, n))
+            rows = np.arange(n - 1)
+            diff[rows, rows + 1] = degree / span
+            diff[rows, rows] = -degree / span
+            matrix = diff @ matrix
+        degree = p - order
+        inner = knots[order:knots.size - order]
+        count = matrix.shape[0]
+        times = np.array([inner[i + 1:i + degree + 1].mean() for i in range(count)])
+        return matrix, times
 
     def fit(self, offsets: np.ndarray) -> np.ndarray:
         """Θ (size·r,) whose q_r(t) − q_r(0) best fits ``offsets`` (N, r) at the basis' times (least squares)."""

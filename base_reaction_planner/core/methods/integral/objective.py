@@ -4,6 +4,12 @@
     s.t.   lower ≤ q_j(t_n) ≤ upper,  |q̇_j(t_n)| ≤ v_j,  |q̈_j(t_n)| ≤ a_j,  |τ_j(t_n)| ≤ e_j
            for every joint j and node n (τ the joint efforts of Newton–Euler),
 
+except that the redundant joints' own position, velocity and acceleration
+limits bound the control points of q_r, q̇_r and q̈_r instead (linear in Θ):
+a B-spline lies in the convex hull of its control points, so these hold at
+every instant, not only at the nodes, and a limit-riding arc is a run of
+control points on the bound rather than a spline bouncing off it at nodes.
+
 with q_r(t) the spline of :mod:`.basis` and everything else from the
 path (:mod:`.sensitivity`). A tiny regularisation ε Σ_n w_n |q̇_r(t_n)|² (ε of
 order 1e-9 of J, see the planner) picks the least redundant motion among
@@ -25,6 +31,7 @@ from .basis import SplineBasis
 from .sensitivity import PathSensitivity
 
 NO_LIMIT = 1e8
+SCREEN = 0.25  # node constraints further than this fraction of their limit from it stay out of the subproblems
 
 
 class IntegralProblem:
@@ -53,10 +60,42 @@ class IntegralProblem:
             lower[6 + block * m:6 + (block + 1) * m] = -limit + margins[block]
         upper[upper >= NO_LIMIT] = np.inf
         lower[lower <= -NO_LIMIT] = -np.inf
+        self.hull, self.hull_bounds, self.hull_times, self.hull_labels = self._hull_constraints(upper, lower)
+        for block in range(3):  # the redundant joints' q, q̇, q̈ are bounded through their control points
+            rows = [6 + block * m + j for j in sensitivity.red]
+            upper[rows], lower[rows] = np.inf, -np.inf
         self.upper_rows = np.flatnonzero(np.isfinite(upper))
         self.lower_rows = np.flatnonzero(np.isfinite(lower))
         self.upper, self.lower = upper, lower
+        # each constraint is divided by its limit's size (1 for positions near zero): c is relative
+        self.upper_scale = np.maximum(np.abs(upper[self.upper_rows]), 1.0 * (self.upper_rows < 6 + m) + 1e-12)
+        self.lower_scale = np.maximum(np.abs(lower[self.lower_rows]), 1.0 * (self.lower_rows < 6 + m) + 1e-12)
         self.evaluated: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+    def _hull_constraints(self, upper: np.ndarray, lower: np.ndarray):
+        """(G, h, times, labels): G Θ ≤ h bounds the control points of the redundant joints' q − q(0), q̇, q̈.
+
+        ``labels`` (K, 3): joint index, quantity (0 position, 1 velocity, 2 acceleration), +1 upper / −1 lower.
+        """
+        m, r, size = self.m, self.r, self.basis.size
+        rows, bounds, times, labels = [], [], [], []
+        for block in range(3):
+            points, when = self.basis.control_points(block)
+            for i, joint in enumerate(self.sens.red):
+                offset = self.qr0[i] if block == 0 else 0.0
+                for sign, bound in ((1.0, upper[6 + block * m + joint]), (-1.0, lower[6 + block * m + joint])):
+                    if not np.isfinite(bound):
+                        continue
+                    scale = max(abs(bound), 1.0) if block == 0 else abs(bound)
+                    g = np.zeros((points.shape[0], size, r))
+                    g[:, :, i] = sign * points / scale
+                    rows.append(g.reshape(points.shape[0], size * r))
+                    bounds.append(np.full(points.shape[0], sign * (bound - offset) / scale))
+                    times.append(when)
+                    labels.append(np.tile([joint, block, sign], (points.shape[0], 1)))
+        if not rows:
+            return np.zeros((0, size * r)), np.zeros(0), np.zeros(0), np.zeros((0, 3), dtype=int)
+        return np.vstack(rows), np.concatenate(bounds), np.concatenate(times), np.vstack(labels).astype(int)
 
     @property
     def size(self) -> int:
@@ -79,9 +118,9 @@ class IntegralProblem:
         return self.evaluated[key]
 
     def _constraints(self, y: np.ndarray) -> np.ndarray:
-        """c ≤ 0: upper rows, then lower rows, each node-major."""
-        return np.concatenate([(y[:, self.upper_rows] - self.upper[self.upper_rows]).ravel(),
-                               (self.lower[self.lower_rows] - y[:, self.lower_rows]).ravel()])
+        """c ≤ 0 relative to each limit's size: upper rows, then lower rows, each node-major."""
+        return np.concatenate([((y[:, self.upper_rows] - self.upper[self.upper_rows]) / self.upper_scale).ravel(),
+                               ((self.lower[self.lower_rows] - y[:, self.lower_rows]) / self.lower_scale).ravel()])
 
     def cost(self, y: np.ndarray) -> float:
         """J of outputs y (without the regularisation)."""
@@ -93,7 +132,11 @@ class IntegralProblem:
 
     def values(self, x: np.ndarray) -> tuple[float, np.ndarray]:
         y, _ = self.outputs(x)
-        return self.cost(y) + self._regularisation(x), self._constraints(y)
+        return self.cost(y) + self._regularisation(x), self._all_constraints(y, x)
+
+    def _all_constraints(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """c ≤ 0: node rows (upper, then lower), then the control-point rows."""
+        return np.concatenate([self._constraints(y), self.hull @ x - self.hull_bounds])
 
     def derivatives(self, x: np.ndarray, multipliers: np.ndarray | None, exact: bool = True):
         """(J, ∇J, ∇²L, c, ∇c) at Θ = x.
@@ -113,9 +156,9 @@ class IntegralProblem:
         weights = np.zeros((n, k))
         weights[:, :6] = 2.0 * self.square_weights * y[:, :6]
         nu, nl = n * self.upper_rows.size, n * self.lower_rows.size
-        mu = np.zeros(nu + nl) if multipliers is None else np.asarray(multipliers, dtype=float)
-        weights[:, self.upper_rows] += mu[:nu].reshape(n, -1)
-        weights[:, self.lower_rows] -= mu[nu:].reshape(n, -1)
+        mu = np.zeros(nu + nl) if multipliers is None else np.asarray(multipliers, dtype=float)[:nu + nl]
+        weights[:, self.upper_rows] += mu[:nu].reshape(n, -1) / self.upper_scale
+        weights[:, self.lower_rows] -= mu[nu:].reshape(n, -1) / self.lower_scale
         gradient_z = np.einsum("nki,nk->ni", dy[:, :6], weights[:, :6])
         gradient_z[:, r:2 * r] += 2.0 * self.rate_weights[:, None] * qdr
         gauss_newton = 2.0 * np.einsum("nki,nk,nkj->nij", dy[:, :6], self.square_weights, dy[:, :6])
@@ -126,20 +169,28 @@ class IntegralProblem:
         per_node = gauss_newton.reshape(n, 3, r, 3, r)
         grad = self.basis.gradient(gradient_z.reshape(n, 3, r))
         hess = self.basis.hessian(per_node)
-        c = self._constraints(y)
-        jac = self._constraint_jacobian(dy)
-        return self.cost(y) + self._regularisation(x), grad, hess, c, jac
+        c = self._all_constraints(y, x)
+        node_count = nu + nl
+        near = np.flatnonzero(c[:node_count] >= -SCREEN)
+        index = np.concatenate([near, node_count + np.arange(self.hull.shape[0])])
+        rows = np.vstack([self._constraint_jacobian(dy, near), self.hull])
+        return self.cost(y) + self._regularisation(x), grad, hess, c, (index, rows)
 
-    def _constraint_jacobian(self, dy: np.ndarray) -> np.ndarray:
-        """∇c, (K, size·r): rows through the spline's basis at each node."""
+    def _constraint_jacobian(self, dy: np.ndarray, flat: np.ndarray) -> np.ndarray:
+        """∇c of the node constraints ``flat`` (indices into the upper-then-lower, node-major rows), (M, size·r)."""
         n = dy.shape[0]
-        b = self.basis.stacked()  # (N, 3, size)
-        r = self.r
-        parts = []
-        for rows, sign in ((self.upper_rows, 1.0), (self.lower_rows, -1.0)):
-            d = dy[:, rows].reshape(n, rows.size, 3, r)
-            parts.append(sign * np.einsum("nkai,naf->nkfi", d, b).reshape(n * rows.size, self.size))
-        return np.vstack(parts)
+        nu = n * self.upper_rows.size
+        upper = flat < nu
+        node = np.where(upper, flat // max(self.upper_rows.size, 1),
+                        (flat - nu) // max(self.lower_rows.size, 1))
+        output = np.where(upper, self.upper_rows[flat % max(self.upper_rows.size, 1)] if self.upper_rows.size else 0,
+                          self.lower_rows[(flat - nu) % max(self.lower_rows.size, 1)] if self.lower_rows.size else 0)
+        columns = np.where(upper, flat % max(self.upper_rows.size, 1), (flat - nu) % max(self.lower_rows.size, 1))
+        scale = np.where(upper, self.upper_scale[columns] if self.upper_rows.size else 1.0,
+                         self.lower_scale[columns] if self.lower_rows.size else 1.0)
+        sign = np.where(upper, 1.0, -1.0) / scale
+        d = dy[node, output].reshape(flat.size, 3, self.r) * sign[:, None, None]
+        return np.einsum("kai,kaf->kfi", d, self.basis.stacked()[node]).reshape(flat.size, self.size)
 
     def node_values(self, x: np.ndarray) -> np.ndarray:
         """q (N, m) at the nodes for Θ = x (from the last evaluation when it was at x)."""

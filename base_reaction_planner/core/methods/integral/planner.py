@@ -41,9 +41,12 @@ from .sensitivity import PathSensitivity
 
 QUADRATURE_POINTS = 4  # Gauss–Legendre nodes per quadrature interval
 QUADRATURE_INTERVALS = 32  # the quadrature partition has at least this many intervals, and twice the spline's
+GRID_DEPTH = 2 ** 10  # the level grid has this many points per first-level interval (ten bisections)
+UNIFORM_INTERVALS = 16  # refinement bisects every interval up to this many, then only where limits switch
 LIMIT_TIGHTENINGS = 4  # re-solves with limits moved in by the overshoot found on the output grid
 REGULARISATION = 1e-9  # ε = this × J(fixed) × T [per (rad/s)² s]: ∫|q̇_r|² of ~1 rad/s costs ~1e-9 of J
-SQP = SQPOptions(objective_tolerance=1e-9, max_iterations=80)
+SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-8, max_iterations=80)  # c relative to limits
+WARM_SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-8, max_iterations=80, damping=1e-6)
 
 
 def gauss_nodes(breaks: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
@@ -57,26 +60,85 @@ def gauss_nodes(breaks: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray
 
 @dataclass
 class Level:
-    """One refinement level: its NLP and the SQP result on it."""
+    """One refinement level: its NLP, the SQP result on it, and its breakpoints as indices into the
+    level grid (a dyadic grid even in the timing law's own parameter, so bisection halves intervals there)."""
 
-    intervals: int
     nlp: IntegralProblem
     result: SQPResult
+    grid_index: np.ndarray
 
     @property
     def value(self) -> float:
         return self.result.f
+
+    @property
+    def breaks(self) -> np.ndarray:
+        return self.nlp.basis.breaks
+
+    @property
+    def intervals(self) -> int:
+        return self.breaks.size - 1
+
+    def active_times(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times, active): the nodes and control points' times [s], and whether a limit is active there."""
+        nlp, mu = self.nlp, self.result.multipliers
+        n = nlp.sens.t.size
+        split, end = n * nlp.upper_rows.size, n * (nlp.upper_rows.size + nlp.lower_rows.size)
+        upper = mu[:split].reshape(n, -1) if nlp.upper_rows.size else np.zeros((n, 0))
+        lower = mu[split:end].reshape(n, -1) if nlp.lower_rows.size else np.zeros((n, 0))
+        threshold = 1e-12 * max(1.0, abs(self.value))
+        at_nodes = np.any(upper > threshold, axis=1) | np.any(lower > threshold, axis=1)
+        times = np.concatenate([nlp.sens.t, nlp.hull_times])
+        active = np.concatenate([at_nodes, mu[end:] > threshold])
+        order = np.argsort(times, kind="stable")
+        return times[order], active[order]
+
+    def refined(self, uniform: bool) -> np.ndarray:
+        """The next level's grid indices: every interval bisected (``uniform``), or only those where
+        the active set of the limits changes (the switches a spline resolves slowly); all if none does."""
+        breaks, index = self.breaks, self.grid_index
+        marked = np.ones(breaks.size - 1, dtype=bool)
+        if not uniform:
+            t, active = self.active_times()
+            interval = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, breaks.size - 2)
+            switches = np.zeros(breaks.size - 1, dtype=bool)
+            change = np.flatnonzero(active[1:] != active[:-1])  # between nodes k and k+1
+            switches[interval[change]] = True
+            switches[interval[change + 1]] = True
+            if switches.any():
+                marked = switches
+        middles = (index[:-1] + index[1:]) // 2
+        marked &= middles > index[:-1]  # the grid's resolution is the end of refinement
+        return np.sort(np.concatenate([index, middles[marked]]))
 
 
 def _interpolate(t_new: np.ndarray, t_old: np.ndarray, values: np.ndarray) -> np.ndarray:
     return np.column_stack([np.interp(t_new, t_old, values[:, j]) for j in range(values.shape[1])])
 
 
-def _level_problem(problem: PlanningProblem, weights: CostWeights, intervals: int, q_guess, margins,
-                   regularisation: float):
-    timing = problem.path().timing
-    breaks = knot_times(timing, intervals)
-    nodes, quadrature = gauss_nodes(knot_times(timing, max(QUADRATURE_INTERVALS, 2 * intervals)), QUADRATURE_POINTS)
+@dataclass(frozen=True)
+class LevelGrid:
+    """A dyadic grid even in the timing law's own parameter; a level's breakpoints are indices into it."""
+
+    times: np.ndarray  # [s]
+    first: np.ndarray  # the first level's indices
+
+    @classmethod
+    def build(cls, problem: PlanningProblem, intervals: int) -> "LevelGrid":
+        return cls(knot_times(problem.path().timing, intervals * GRID_DEPTH), np.arange(intervals + 1) * GRID_DEPTH)
+
+    def quadrature(self, index: np.ndarray) -> np.ndarray:
+        """The quadrature partition of a level: every spline interval halved (in the law's parameter),
+        refined further where need be to at least QUADRATURE_INTERVALS even intervals."""
+        halves = (index[:-1] + index[1:]) // 2
+        uniform = np.arange(QUADRATURE_INTERVALS + 1) * ((self.times.size - 1) // QUADRATURE_INTERVALS)
+        return self.times[np.unique(np.concatenate([index, halves, uniform]))]
+
+
+def _level_problem(problem: PlanningProblem, weights: CostWeights, grid: LevelGrid, index: np.ndarray, q_guess,
+                   margins, regularisation: float):
+    breaks = grid.times[index]
+    nodes, quadrature = gauss_nodes(grid.quadrature(index), QUADRATURE_POINTS)
     guess = None if q_guess is None else _interpolate(nodes, *q_guess)
     sensitivity = PathSensitivity(problem, nodes, guess)
     basis = SplineBasis.build(nodes, breaks, problem.settings.global_zero_end_acceleration)
@@ -93,7 +155,7 @@ def _solve(nlp: IntegralProblem, starts: list[np.ndarray], exact: bool) -> SQPRe
     best, first_error = None, None
     for x0 in starts:
         try:
-            result = minimise(nlp, x0, SQP, exact=exact)
+            result = minimise(nlp, x0, WARM_SQP if exact else SQP, exact=exact)
         except EvaluationFailure as exc:
             first_error = first_error or exc
             continue
@@ -142,46 +204,59 @@ def _active_limits(nlp: IntegralProblem, result: SQPResult) -> list[str]:
                 quantity, joint = divmod(int(row) - 6, m)
                 t = nlp.sens.t[hit]
                 out[(names[joint], quantities[quantity], side)] = (t.min(), t.max())
+    hull = mu[n * (nlp.upper_rows.size + nlp.lower_rows.size):]
+    for k in np.flatnonzero(hull > 1e-12 * max(1.0, abs(result.f))):
+        joint, quantity, sign = nlp.hull_labels[k]
+        key = (names[joint], quantities[quantity], "upper" if sign > 0 else "lower")
+        lo, hi = out.get(key, (np.inf, -np.inf))
+        out[key] = (min(lo, nlp.hull_times[k]), max(hi, nlp.hull_times[k]))
     return [f"{j} {qty} ({side}) at t = {lo:.3g}–{hi:.3g} s" for (j, qty, side), (lo, hi) in sorted(out.items())]
 
 
 def optimise(problem: PlanningProblem, weights: CostWeights,
              starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None):
-    """Converged optimum: (levels, converged); ``starts`` maps labels to (t, q) of other plans, extra first-level guesses."""
+    """Converged optimum: (levels, converged, the level grid); ``starts`` maps labels to (t, q) of other plans, extra first-level guesses.
+
+    Levels bisect every spline interval until there are UNIFORM_INTERVALS,
+    then only the intervals where the set of active limits changes (see
+    :meth:`Level.refined`); each level starts from the last one's spline,
+    represented exactly (the breakpoints are nested).
+    """
     s = problem.settings
-    intervals = s.global_intervals
+    grid = LevelGrid.build(problem, s.global_intervals)
+    grid_index = grid.first
     levels: list[Level] = []
     guess = None  # (t, q) of the last level's solution at its nodes
-    x_prev = None
     regularisation = 0.0
     while True:
-        nlp = _level_problem(problem, weights, intervals, guess, None, regularisation)
-        if x_prev is None:  # ε from J of the fixed motion (q_r held), the same on every level
+        nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation)
+        red = nlp.sens.red
+        if not levels:  # ε from J of the fixed motion (q_r held), the same on every level
             try:
                 held = nlp.values(np.zeros(nlp.size))[0]
             except EvaluationFailure as exc:
                 raise exc.__cause__ if isinstance(exc.__cause__, PlanningError) else exc
             regularisation = REGULARISATION * held * problem.duration
-            nlp = _level_problem(problem, weights, intervals, guess, None, regularisation)
-        red = nlp.sens.red
-        if x_prev is None:
+            nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation)
             candidates = [np.zeros(nlp.size)]
             for t_s, q_s in (starts or {}).values():
                 offsets = _interpolate(nlp.sens.t, t_s, q_s[:, red]) - nlp.qr0
                 candidates.append(nlp.basis.fit(offsets))
             result = _solve(nlp, candidates, exact=False)
         else:
-            offsets = _interpolate(nlp.sens.t, *x_prev) - nlp.qr0
+            last = levels[-1]
+            previous = SplineBasis.build(nlp.sens.t, last.breaks, s.global_zero_end_acceleration)
+            offsets = previous.values @ last.result.x.reshape(previous.size, last.nlp.r)
             result = _solve(nlp, [nlp.basis.fit(offsets)], exact=True)
-        levels.append(Level(intervals, nlp, result))
-        q_nodes = nlp.node_values(result.x)
-        guess = (nlp.sens.t, q_nodes)
-        x_prev = (nlp.sens.t, q_nodes[:, red])
+        level = Level(nlp, result, grid_index)
+        levels.append(level)
+        guess = (nlp.sens.t, nlp.node_values(result.x))
         converged = len(levels) > 1 and abs(levels[-2].value - result.f) <= s.global_tolerance * abs(result.f)
         infeasible = result.violation > SQP.constraint_tolerance  # finer splines will not mend it
-        if converged or infeasible or 2 * intervals > s.global_max_intervals:
-            return levels, converged
-        intervals *= 2
+        grid_index = level.refined(uniform=level.intervals < UNIFORM_INTERVALS)
+        if converged or infeasible or grid_index.size - 1 > s.global_max_intervals \
+                or grid_index.size == level.grid_index.size:
+            return levels, converged, grid
 
 
 def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, combined: CostWeights | None = None,
@@ -190,7 +265,7 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
     started = time.perf_counter()
     chain = problem.chain
     try:
-        levels, converged = optimise(problem, weights, starts)
+        levels, converged, grid = optimise(problem, weights, starts)
     except EvaluationFailure as exc:
         raise JointLimitViolation(f"the global method found no motion it can evaluate: {exc}") from None
     final = levels[-1]
@@ -203,17 +278,17 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
         if not np.any(excess > 0.0) or result.violation > SQP.constraint_tolerance:
             break
         margins = margins + 2.0 * excess
-        nlp = _level_problem(problem, weights, final.intervals, (nlp.sens.t, nlp.node_values(result.x)), margins,
-                             nlp.regularisation)
+        nlp = _level_problem(problem, weights, grid, final.grid_index, (nlp.sens.t, nlp.node_values(result.x)),
+                             margins, nlp.regularisation)
         try:
-            result = minimise(nlp, result.x, SQP, exact=True)
+            result = minimise(nlp, result.x, WARM_SQP, exact=True)
         except EvaluationFailure:
             break
         t, q, qd, qdd = _on_grid(problem, nlp, result.x)
     feasible = not np.any(_overshoot(chain, q, qd, qdd) > 0.0)
     evaluations = sum(level.nlp.sens.evaluations for level in levels) + nlp.sens.evaluations
     if feasible:
-        levels[-1] = Level(final.intervals, nlp, result)
+        levels[-1] = Level(nlp, result, final.grid_index)
         refinement = ", ".join(f"{level.intervals} intervals: J = {level.value:.10g}" for level in levels)
         notes.append(f"integral cost (Gauss quadrature, {nlp.sens.t.size} nodes); spline refinement {refinement}")
         active = _active_limits(nlp, result)
