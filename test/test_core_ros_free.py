@@ -1,6 +1,6 @@
 """The planning core is ROS-free (issue 2): importing it loads no ROS, message, YAML or plotting module,
 and its sources import only the standard library, numpy and scipy (yaml lazily, inside the
-params-file reader only)."""
+params-file reader only; numba lazily, when the optional compiled kernel is first used)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ FORBIDDEN_PREFIXES = ("rclpy", "rosidl", "rcl", "geometry_msgs", "trajectory_msg
                       "builtin_interfaces", "base_reaction_planner_interfaces", "yaml", "matplotlib")
 ROS_PREFIXES = FORBIDDEN_PREFIXES[:-2]
 ALLOWED_THIRD_PARTY = {"numpy", "scipy"}
-LAZY_ALLOWED = {"yaml"}  # config.read_params_file only
+LAZY_ALLOWED = {"yaml", "numba"}  # config.read_params_file; model.compiled, optional, on first use
 CORE_DIR = Path(core_package.__file__).parent
 
 _PROBE = r"""

@@ -32,6 +32,7 @@ from .sensitivity import PathSensitivity
 
 NO_LIMIT = 1e8
 SCREEN = 0.25  # node constraints further than this fraction of their limit from it stay out of the subproblems
+INSIDE = 2e-6  # every limit is moved in by this fraction: a solution within the optimiser's tolerance is within it
 
 
 class IntegralProblem:
@@ -119,8 +120,8 @@ class IntegralProblem:
 
     def _constraints(self, y: np.ndarray) -> np.ndarray:
         """c ≤ 0 relative to each limit's size: upper rows, then lower rows, each node-major."""
-        return np.concatenate([((y[:, self.upper_rows] - self.upper[self.upper_rows]) / self.upper_scale).ravel(),
-                               ((self.lower[self.lower_rows] - y[:, self.lower_rows]) / self.lower_scale).ravel()])
+        return INSIDE + np.concatenate([((y[:, self.upper_rows] - self.upper[self.upper_rows]) / self.upper_scale).ravel(),
+                                        ((self.lower[self.lower_rows] - y[:, self.lower_rows]) / self.lower_scale).ravel()])
 
     def cost(self, y: np.ndarray) -> float:
         """J of outputs y (without the regularisation)."""
@@ -136,7 +137,7 @@ class IntegralProblem:
 
     def _all_constraints(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
         """c ≤ 0: node rows (upper, then lower), then the control-point rows."""
-        return np.concatenate([self._constraints(y), self.hull @ x - self.hull_bounds])
+        return np.concatenate([self._constraints(y), self.hull @ x - self.hull_bounds + INSIDE])
 
     def derivatives(self, x: np.ndarray, multipliers: np.ndarray | None, exact: bool = True):
         """(J, ∇J, ∇²L, c, ∇c) at Θ = x.
@@ -171,7 +172,7 @@ class IntegralProblem:
         hess = self.basis.hessian(per_node)
         c = self._all_constraints(y, x)
         node_count = nu + nl
-        near = np.flatnonzero(c[:node_count] >= -SCREEN)
+        near = np.flatnonzero(c[:node_count] >= -SCREEN)  # (c relative to the limit)
         index = np.concatenate([near, node_count + np.arange(self.hull.shape[0])])
         rows = np.vstack([self._constraint_jacobian(dy, near), self.hull])
         return self.cost(y) + self._regularisation(x), grad, hess, c, (index, rows)

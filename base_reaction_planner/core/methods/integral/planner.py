@@ -39,14 +39,14 @@ from .basis import SplineBasis
 from .objective import IntegralProblem
 from .sensitivity import PathSensitivity
 
-QUADRATURE_POINTS = 4  # Gauss–Legendre nodes per quadrature interval
+QUADRATURE_POINTS = 3  # Gauss–Legendre nodes per quadrature interval (J within 5e-8 of 4 nodes on the report arm)
 QUADRATURE_INTERVALS = 32  # the quadrature partition has at least this many intervals, and twice the spline's
 GRID_DEPTH = 2 ** 10  # the level grid has this many points per first-level interval (ten bisections)
 UNIFORM_INTERVALS = 16  # refinement bisects every interval up to this many, then only where limits switch
 LIMIT_TIGHTENINGS = 4  # re-solves with limits moved in by the overshoot found on the output grid
 REGULARISATION = 1e-9  # ε = this × J(fixed) × T [per (rad/s)² s]: ∫|q̇_r|² of ~1 rad/s costs ~1e-9 of J
-SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-8, max_iterations=80)  # c relative to limits
-WARM_SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-8, max_iterations=80, damping=1e-6)
+SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-6, max_iterations=80)  # c relative to limits
+WARM_SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-6, max_iterations=80, damping=1e-6)
 
 
 def gauss_nodes(breaks: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
@@ -79,19 +79,27 @@ class Level:
     def intervals(self) -> int:
         return self.breaks.size - 1
 
-    def active_times(self) -> tuple[np.ndarray, np.ndarray]:
-        """(times, active): the nodes and control points' times [s], and whether a limit is active there."""
+    def switch_times(self) -> np.ndarray:
+        """Times [s] where a limit's activity changes: between consecutive nodes (or control points) at
+        which that one limit (joint, quantity, side) is active at one and not at the other."""
         nlp, mu = self.nlp, self.result.multipliers
         n = nlp.sens.t.size
-        split, end = n * nlp.upper_rows.size, n * (nlp.upper_rows.size + nlp.lower_rows.size)
-        upper = mu[:split].reshape(n, -1) if nlp.upper_rows.size else np.zeros((n, 0))
-        lower = mu[split:end].reshape(n, -1) if nlp.lower_rows.size else np.zeros((n, 0))
         threshold = 1e-12 * max(1.0, abs(self.value))
-        at_nodes = np.any(upper > threshold, axis=1) | np.any(lower > threshold, axis=1)
-        times = np.concatenate([nlp.sens.t, nlp.hull_times])
-        active = np.concatenate([at_nodes, mu[end:] > threshold])
-        order = np.argsort(times, kind="stable")
-        return times[order], active[order]
+        families = []  # (times, active) along each limit's own check points
+        offset = 0
+        for rows in (nlp.upper_rows, nlp.lower_rows):
+            block = mu[offset:offset + n * rows.size].reshape(n, rows.size) if rows.size else np.zeros((n, 0))
+            families += [(nlp.sens.t, block[:, j] > threshold) for j in range(rows.size)]
+            offset += n * rows.size
+        hull = mu[offset:] > threshold
+        for label in np.unique(nlp.hull_labels, axis=0) if nlp.hull_labels.size else ():
+            rows = np.all(nlp.hull_labels == label, axis=1)
+            families.append((nlp.hull_times[rows], hull[rows]))
+        out = []
+        for times, active in families:
+            change = np.flatnonzero(active[1:] != active[:-1])
+            out += [times[change], times[change + 1]]
+        return np.concatenate(out) if out else np.zeros(0)
 
     def refined(self, uniform: bool) -> np.ndarray:
         """The next level's grid indices: every interval bisected (``uniform``), or only those where
@@ -99,12 +107,9 @@ class Level:
         breaks, index = self.breaks, self.grid_index
         marked = np.ones(breaks.size - 1, dtype=bool)
         if not uniform:
-            t, active = self.active_times()
-            interval = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, breaks.size - 2)
+            t = self.switch_times()
             switches = np.zeros(breaks.size - 1, dtype=bool)
-            change = np.flatnonzero(active[1:] != active[:-1])  # between nodes k and k+1
-            switches[interval[change]] = True
-            switches[interval[change + 1]] = True
+            switches[np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, breaks.size - 2)] = True
             if switches.any():
                 marked = switches
         middles = (index[:-1] + index[1:]) // 2
@@ -215,7 +220,7 @@ def _active_limits(nlp: IntegralProblem, result: SQPResult) -> list[str]:
 
 def optimise(problem: PlanningProblem, weights: CostWeights,
              starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None):
-    """Converged optimum: (levels, converged, the level grid); ``starts`` maps labels to (t, q) of other plans, extra first-level guesses.
+    """Converged optimum: (levels, converged, the level grid, why refinement stopped short); ``starts`` maps labels to (t, q) of other plans, extra first-level guesses.
 
     Levels bisect every spline interval until there are UNIFORM_INTERVALS,
     then only the intervals where the set of active limits changes (see
@@ -249,14 +254,18 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
             offsets = previous.values @ last.result.x.reshape(previous.size, last.nlp.r)
             result = _solve(nlp, [nlp.basis.fit(offsets)], exact=True)
         level = Level(nlp, result, grid_index)
+        if levels and result.violation > SQP.constraint_tolerance:  # the last feasible level stands
+            return levels, False, grid, "the optimiser did not meet the limits at the next level"
         levels.append(level)
         guess = (nlp.sens.t, nlp.node_values(result.x))
         converged = len(levels) > 1 and abs(levels[-2].value - result.f) <= s.global_tolerance * abs(result.f)
-        infeasible = result.violation > SQP.constraint_tolerance  # finer splines will not mend it
         grid_index = level.refined(uniform=level.intervals < UNIFORM_INTERVALS)
-        if converged or infeasible or grid_index.size - 1 > s.global_max_intervals \
-                or grid_index.size == level.grid_index.size:
-            return levels, converged, grid
+        if converged or result.violation > SQP.constraint_tolerance:
+            return levels, converged, grid, ""
+        if grid_index.size - 1 > s.global_max_intervals:
+            return levels, False, grid, "global_max_intervals reached"
+        if grid_index.size == level.grid_index.size:
+            return levels, False, grid, "the refinement grid is exhausted"
 
 
 def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, combined: CostWeights | None = None,
@@ -265,7 +274,7 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
     started = time.perf_counter()
     chain = problem.chain
     try:
-        levels, converged, grid = optimise(problem, weights, starts)
+        levels, converged, grid, stopped = optimise(problem, weights, starts)
     except EvaluationFailure as exc:
         raise JointLimitViolation(f"the global method found no motion it can evaluate: {exc}") from None
     final = levels[-1]
@@ -295,8 +304,8 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
         if active:
             notes.append("active limits: " + "; ".join(active))
         if not converged:
-            notes.append(f"J not converged to {problem.settings.global_tolerance:g} relative by "
-                         f"{levels[-1].intervals} spline intervals (global_max_intervals)")
+            notes.append(f"J not converged to {problem.settings.global_tolerance:g} relative at "
+                         f"{levels[-1].intervals} spline intervals: {stopped}")
         if not result.converged:
             notes.append(f"the optimiser stopped after {result.iterations} iterations at the last level "
                          "before its convergence test; J may be slightly above the optimum")

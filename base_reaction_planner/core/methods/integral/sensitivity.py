@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import PlanningError
+from ...model import compiled
 from ...model.kinematics import ChainFrames, chain_frames, jacobian_of_motion
 from ...model.newton_euler import inverse_dynamics_of_motion
 from ...problem import PlanningProblem
@@ -69,14 +70,21 @@ class PathSensitivity:
         return q, frames, jacobian_of_motion(self.chain, frames)
 
     def _outputs(self, frames: ChainFrames, jac: np.ndarray, q, qdr, qddr) -> np.ndarray:
-        """y per row, shape (rows, 6 + 4m), for frames (rows = count·N) and redundant rates (rows)."""
-        rows = frames.axes.shape[0]
-        count = rows // self.t.size
-        v, a = np.tile(self.v, (count, 1)), np.tile(self.a, (count, 1))
-        qd, qdd, motion = self.resolver.rates(frames, jac, v, a, qdr, qddr)
+        """y per row, shape (rows, 6 + 4m): ``count`` = rows / B rate sets (stacked) for each of the B
+        configurations of ``frames``/``jac``/``q`` (B a multiple of N, configuration b at time t[b mod N])."""
+        configurations = frames.axes.shape[0]
+        rows = qdr.shape[0]
+        count = rows // configurations
+        reps = configurations // self.t.size
+        v, a = np.tile(self.v, (reps, 1)), np.tile(self.a, (reps, 1))
         self.evaluations += rows
+        if compiled.enabled():
+            node = np.tile(np.arange(configurations), count)
+            return compiled.path_outputs(self.chain, frames, jac, node, q, v, a, qdr, qddr, self.red, self.non)
+        qd, qdd, motion = self.resolver.rates(frames.tile(count), np.tile(jac, (count, 1, 1)),
+                                              np.tile(v, (count, 1)), np.tile(a, (count, 1)), qdr, qddr)
         dyn = inverse_dynamics_of_motion(self.chain, motion)
-        return np.hstack([dyn.base_force, dyn.base_moment, np.broadcast_to(q, qd.shape), qd, qdd, dyn.joint_efforts])
+        return np.hstack([dyn.base_force, dyn.base_moment, np.tile(q, (count, 1)), qd, qdd, dyn.joint_efforts])
 
     def outputs(self, qr: np.ndarray, qdr: np.ndarray, qddr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(y (N, 6 + 4m), q (N, m)) for the redundant joints' motion at the times."""
@@ -92,8 +100,7 @@ class PathSensitivity:
         blocks_qdr = [qdr] + [qdr + sign * eye[i] for i in range(r) for sign in (1.0, -1.0)] + [qdr] * r
         blocks_qddr = [qddr] * (1 + 2 * r) + [qddr + eye[i] for i in range(r)]
         count = len(blocks_qdr)
-        y = self._outputs(frames.tile(count), np.tile(jac, (count, 1, 1)), np.tile(q, (count, 1)),
-                          np.vstack(blocks_qdr), np.vstack(blocks_qddr)).reshape(count, n, -1)
+        y = self._outputs(frames, jac, q, np.vstack(blocks_qdr), np.vstack(blocks_qddr)).reshape(count, n, -1)
         stepped = np.tile(q.astype(complex), (r, 1)).reshape(r, n, -1)
         for i in range(r):
             stepped[i][:, self.red[i]] += 1j * COMPLEX_STEP
@@ -118,8 +125,7 @@ class PathSensitivity:
         pairs = [(i, j) for i in range(r) for j in range(r) if i <= j]
         blocks = [qdr] + [qdr + eye[i] for i in range(r)] + [qdr + eye[i] + eye[j] for i, j in pairs]
         count = len(blocks)
-        y = self._outputs(frames.tile(count), np.tile(jac, (count, 1, 1)), np.tile(q, (count, 1)),
-                          np.vstack(blocks), np.tile(qddr, (count, 1))).reshape(count, n, -1)
+        y = self._outputs(frames, jac, q, np.vstack(blocks), np.tile(qddr, (count, 1))).reshape(count, n, -1)
         psi = np.einsum("cnk,nk->cn", y, weights)
         for (i, j), value in zip(pairs, psi[1 + r:]):
             second = value - psi[1 + i] - psi[1 + j] + psi[0]
