@@ -56,7 +56,7 @@ class JointSplit:
         return cls(red, non)
 
 
-TRACK_COARSE_POINTS = 24
+TRACK_COARSE_POINTS = 8
 """:meth:`Resolver.track` continues sequentially over about this many samples, then solves all at once."""
 
 
