@@ -45,8 +45,8 @@ GRID_DEPTH = 2 ** 10  # the level grid has this many points per first-level inte
 UNIFORM_INTERVALS = 16  # refinement bisects every interval up to this many, then only where limits switch
 LIMIT_TIGHTENINGS = 4  # re-solves with limits moved in by the overshoot found on the output grid
 REGULARISATION = 1e-9  # ε = this × J(fixed) × T [per (rad/s)² s]: ∫|q̇_r|² of ~1 rad/s costs ~1e-9 of J
-SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-6, max_iterations=80)  # c relative to limits
-WARM_SQP = SQPOptions(objective_tolerance=1e-8, constraint_tolerance=1e-6, max_iterations=80, damping=1e-6)
+SQP = SQPOptions(objective_tolerance=1e-7, constraint_tolerance=1e-6, max_iterations=80)  # c relative to limits
+WARM_SQP = SQPOptions(objective_tolerance=1e-7, constraint_tolerance=1e-6, max_iterations=80, damping=1e-6)
 
 
 def gauss_nodes(breaks: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
