@@ -223,11 +223,12 @@ def run(argv) -> int:
         if not args.quiet and sys.stderr.isatty():
             print(f"{PROG}: {text}", file=sys.stderr, flush=True)
 
-    # Method-independent problems (bad start, goal, timing) fail here once, not once per method.
+    # Method-independent problems (bad start, goal out of reach, timing) fail here once, not once per method,
+    # in the planner's error precedence.
     problem = problem_module.PlanningProblem(
         chain, start, params["goal"], params["duration"], params["max_acceleration"],
         tuple(params["robot.redundant_joints"]), settings)
-    problem.path()
+    planner.validate(problem)
 
     from .export import write_csv, write_json  # noqa: PLC0415
 

@@ -140,7 +140,10 @@ def start_from_joint_state(msg, joint_names) -> np.ndarray:
             f"the latest joint_states message lacks {', '.join(missing)} "
             f"(it names {', '.join(names) or 'no joints'}; the arm's joints are {', '.join(joint_names)})")
     index = {n: i for i, n in enumerate(names)}
-    return np.array([positions[index[n]] for n in joint_names], dtype=float)
+    start = np.array([positions[index[n]] for n in joint_names], dtype=float)
+    if not np.all(np.isfinite(start)):
+        raise InvalidStartState(f'the latest joint_states message has non-finite positions: {start.tolist()}')
+    return start
 
 
 def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:

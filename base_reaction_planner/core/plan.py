@@ -196,7 +196,7 @@ def assemble(
         jumps=tuple(jumps),
         steps=steps,
         executable=executable,
-        notes=tuple(notes),
+        notes=tuple(notes) + problem.notes(),
     )
 
 

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from .methods.at_rest import plan_at_rest
 from .methods.baselines import plan_fixed, plan_pinv
 from .cost import COST_CASES, MOMENT, CostWeights, case_weights
-from .errors import InvalidRequest, JointLimitViolation
+from .errors import GoalUnreachable, InvalidRequest, JointLimitViolation
 from .methods.global_optimal import plan_global
+from .model.workspace import reach_bound
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
 from .methods.stepwise import plan_stepwise
@@ -21,7 +23,41 @@ COST_FREE_METHODS = ("fixed", "pinv")
 DEFAULT_METHOD = "global"
 
 
+def validate(problem: PlanningProblem) -> None:
+    """Check a problem before any method runs, in the service's error precedence.
+
+    A request fails on the first of these that it fails; each later one may
+    assume the earlier ones passed:
+
+    1. ``InvalidRequest``: a malformed field (shape, NaN, inf, a time ≤ 0, an
+       unknown method or cost) — :class:`PlanningProblem` construction, and
+       :func:`plan` for the names;
+    2. ``InvalidStartState``: the start outside the joint limits —
+       :class:`PlanningProblem` construction;
+    3. ``GoalUnreachable``: the goal outside the chain's outer reach
+       (:func:`.model.workspace.reach_bound`) — here;
+    4. ``InfeasibleTiming``: no timing law meets T and the acceleration bound
+       — here (``problem.path()`` builds the law; a law's own feasibility
+       checks belong to this step);
+    5. ``SingularPath``, then ``GoalUnreachable`` for IK failing along the
+       line (it leaves the workspace between its ends) — while a method runs;
+    6. ``JointLimitViolation`` — the method, then :func:`check_limits`.
+    """
+    bound = reach_bound(problem.chain)
+    excess = bound.excess(problem.goal)
+    if excess > 0.0:
+        where, centre = (", ".join(f"{v:.4g}" for v in x) for x in (problem.goal, bound.centre))
+        raise GoalUnreachable(
+            f"goal ({where}) m is out of reach: it is {excess + bound.radius:.4g} m from the first joint at ({centre}) m, "
+            f"{excess:.4g} m beyond the arm's outer reach of {bound.radius:.4g} m (link lengths, tool offset and "
+            "prismatic strokes added up)"
+        )
+    problem.path()
+
+
 def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights, combined: CostWeights | None) -> Plan:
+    if problem.is_zero_motion:
+        return plan_at_rest(problem, method, cost, weights, combined)
     if method == "global":
         return plan_global(problem, weights, cost, combined)
     if method in ("report", "local"):
@@ -64,6 +100,7 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = "co
         raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
     if cost not in COST_CASES:
         raise InvalidRequest(f"unknown cost {cost!r}; known costs: {', '.join(COST_CASES)}")
+    validate(problem)
     if weights is None and cost == "combined":
         return plan_cases(problem, method, ("combined",))["combined"]
     if weights is None:
@@ -73,6 +110,8 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = "co
 
 def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
     """Plans for several cost cases of one method, each summary carrying ∫B dt of all three cases."""
+    if method not in METHODS:
+        raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
     for case in cases:
         if case not in COST_CASES:
             raise InvalidRequest(f"unknown cost {case!r}; known costs: {', '.join(COST_CASES)}")

@@ -17,6 +17,9 @@ from .redundancy import JointSplit, Resolver
 
 STEP_SOLVERS = ("newton", "hooke_jeeves")
 
+MIN_SAMPLE_INTERVALS = 32
+"""The output grid has at least this many intervals: a motion shorter than 32 sample periods is sampled finer."""
+
 
 @dataclass(frozen=True)
 class HookeJeevesOptions:
@@ -82,13 +85,26 @@ class PlanningProblem:
     timing_law: TimingLaw | None = None  # s(t) along the line; None: the report's cycloid from the settings
 
     def __post_init__(self) -> None:
+        # Malformed fields first (InvalidRequest), then the start state (InvalidStartState): the first two
+        # steps of the error precedence (planner.validate has the whole order).
         q0 = np.asarray(self.start_positions, dtype=float)
         if q0.shape != (self.chain.dof,):
-            raise InvalidStartState(
+            raise InvalidRequest(
                 f"start_positions needs {self.chain.dof} values ({', '.join(self.chain.joint_names)}), got {q0.size}"
             )
         if not np.all(np.isfinite(q0)):
-            raise InvalidStartState(f"start_positions must be finite, got {q0.tolist()}")
+            raise InvalidRequest(f"start_positions must be finite, got {q0.tolist()}")
+        goal = np.asarray(self.goal, dtype=float)
+        if goal.shape != (3,) or not np.all(np.isfinite(goal)):
+            raise InvalidRequest(f"goal must be 3 finite coordinates [m], got {np.ravel(goal).tolist()}")
+        for name in ("duration", "max_acceleration"):
+            value = float(getattr(self, name))
+            if not np.isfinite(value) or value <= 0.0:
+                raise InvalidRequest(f"{name} must be a finite number > 0, got {value}")
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "start_positions", q0)
+        object.__setattr__(self, "goal", goal)
+        object.__setattr__(self, "redundant_joints", tuple(self.redundant_joints))
         low, high = self.chain.lower_limits, self.chain.upper_limits
         outside = (q0 < low) | (q0 > high)
         if np.any(outside):
@@ -97,34 +113,59 @@ class PlanningProblem:
                 f"start position of {self.chain.joint_names[k]} = {q0[k]:.6g} is outside its limits "
                 f"[{low[k]:.6g}, {high[k]:.6g}]"
             )
-        goal = np.asarray(self.goal, dtype=float)
-        if goal.shape != (3,) or not np.all(np.isfinite(goal)):
-            raise InvalidRequest(f"goal must be 3 finite coordinates [m], got {np.ravel(goal).tolist()}")
-        object.__setattr__(self, "start_positions", q0)
-        object.__setattr__(self, "goal", goal)
-        object.__setattr__(self, "redundant_joints", tuple(self.redundant_joints))
-        for name in ("duration", "max_acceleration"):
-            value = float(getattr(self, name))
-            if not np.isfinite(value) or value <= 0.0:
-                raise InvalidRequest(f"{name} must be a finite number > 0, got {value}")
-            object.__setattr__(self, name, value)
 
     @property
     def start_point(self) -> np.ndarray:
         """r_i = g(q₀) [m]."""
         return forward_kinematics(self.chain, self.start_positions)
 
+    @property
+    def distance(self) -> float:
+        """D = |r_f − r_i| [m]."""
+        return float(np.linalg.norm(self.goal - self.start_point))
+
+    @property
+    def is_zero_motion(self) -> bool:
+        """The goal is already reached: D ≤ ``ik_tolerance``, the accuracy every sample of a plan is held to."""
+        return self.distance <= self.settings.ik_tolerance
+
+    @property
+    def sample_spacing(self) -> float:
+        """The output grid's spacing δ [s]: ``sample_period``, or T / MIN_SAMPLE_INTERVALS for shorter motions."""
+        return min(self.settings.sample_period, self.duration / MIN_SAMPLE_INTERVALS)
+
     def path(self) -> StraightLinePath:
-        """The straight line of §5 under ``timing_law``, by default the cycloid (eqs. 3–8)."""
+        """The straight line of §5 under ``timing_law``, by default the cycloid (eqs. 3–8).
+
+        The cycloid is resolved by the output grid (``resolution``: see
+        :mod:`.path.cycloid`); raises :class:`InfeasibleTiming` when no
+        cycloid meets the duration and acceleration bound.
+        """
         start = self.start_point
         distance = float(np.linalg.norm(self.goal - start))
         law = self.timing_law
         if law is None:
-            law = CycloidProfile.solve(self.duration, distance, self.max_acceleration, self.settings.cycloid_root)
+            law = CycloidProfile.solve(self.duration, distance, self.max_acceleration, self.settings.cycloid_root,
+                                       resolution=self.sample_spacing)
         elif abs(law.distance - distance) > 1e-12 * max(1.0, distance) or law.duration != self.duration:
             raise InvalidRequest(f"timing law covers {law.distance:g} m in {law.duration:g} s, the problem "
                                  f"{distance:g} m in {self.duration:g} s")
         return StraightLinePath(start, self.goal, law)
+
+    def notes(self) -> tuple[str, ...]:
+        """What a plan of this problem should tell its user about the problem itself (not the method)."""
+        out = []
+        law = self.path().timing
+        if getattr(law, "capped", False):
+            out.append(
+                f"the cycloid's c is bounded at {law.c:.6g} so that the output grid (every {self.sample_spacing:g} s) "
+                f"resolves the acceleration: peak |v̇| = {law.max_acceleration:.6g} m/s^2, below the requested "
+                f"max_acceleration {self.max_acceleration:g} m/s^2"
+            )
+        if self.sample_spacing < self.settings.sample_period:
+            out.append(f"output every {self.sample_spacing:.6g} s (T / {MIN_SAMPLE_INTERVALS}): a motion of "
+                       f"{self.duration:g} s is shorter than {MIN_SAMPLE_INTERVALS} sample periods")
+        return tuple(out)
 
     def split(self) -> JointSplit:
         return JointSplit.from_names(self.chain, self.redundant_joints)
@@ -134,8 +175,8 @@ class PlanningProblem:
         return Resolver(self.chain, self.split(), tolerance=s.ik_tolerance, max_condition=s.max_condition)
 
     def sample_times(self) -> np.ndarray:
-        """Output grid 0, δ, 2δ, …, T (δ = sample_period; the last interval may be shorter)."""
-        delta = self.settings.sample_period
+        """Output grid 0, δ, 2δ, …, T (δ = ``sample_spacing``; the last interval may be shorter)."""
+        delta = self.sample_spacing
         count = int(np.floor(self.duration / delta + 1e-9))
         t = np.arange(count + 1) * delta
         t = t[t < self.duration - 1e-9 * max(1.0, self.duration)]

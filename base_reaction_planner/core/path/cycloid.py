@@ -16,6 +16,16 @@ h* ≈ 2.2018. Both meet (6a)–(8):
 
 A request with 4πD / (|v̇|max T²) > h* has no root: the acceleration bound
 is too low for the distance and time.
+
+As D → 0 or |v̇|max ≫ the minimum, |c| → 1 and the profile degenerates: the
+acceleration is concentrated in a pulse far shorter than any output grid
+(at t ≈ 0 and T for c → 1, at T/2 for c → −1), which a sampled plan would
+miss. ``resolution`` (the output sample spacing δ) bounds |c| so that it
+cannot: since dt/dp = a(1 − c cos p) ≥ a(1 − |c|), an interval of δ spans at
+most δ / (a(1 − |c|)) of p, and |c| ≤ 1 − δ / (a·MAX_PARAMETER_STEP) keeps that
+at most MAX_PARAMETER_STEP. A root beyond the bound is replaced by the bound
+itself (``capped``): eq. (8) then fixes b, and the peak acceleration, eq. (6a),
+is below the requested |v̇|max (an upper bound, not a target).
 """
 
 from __future__ import annotations
@@ -36,6 +46,9 @@ H_STAR = float(np.sqrt(1.0 - C_STAR**2) * (2.0 + C_STAR))
 
 ROOTS = ("upper", "lower")
 
+MAX_PARAMETER_STEP = np.pi / 8
+"""Largest change of the cycloid parameter p [rad] in one output interval (see ``resolution``)."""
+
 
 def _h(c: float) -> float:
     return float(np.sqrt(1.0 - c * c) * (2.0 + c))
@@ -55,14 +68,24 @@ class CycloidProfile:
     c: float
     duration: float
     distance: float
+    capped: bool = False  # |c| was bounded for ``resolution``: the peak acceleration is below the request's
+
+    @staticmethod
+    def max_abs_c(duration: float, resolution: float) -> float:
+        """The bound on |c| that keeps every output interval of ``resolution`` [s] within MAX_PARAMETER_STEP of p."""
+        return 1.0 - 2.0 * np.pi * resolution / (duration * MAX_PARAMETER_STEP)
 
     @classmethod
-    def solve(cls, duration: float, distance: float, max_acceleration: float, root: str = "upper") -> "CycloidProfile":
+    def solve(cls, duration: float, distance: float, max_acceleration: float, root: str = "upper",
+              resolution: float | None = None) -> "CycloidProfile":
         """Constants from T [s], D [m] and |v̇|max [m/s²], eqs. (6a), (7), (8).
 
         Raises :class:`InfeasibleTiming` (a ``ValueError``) when no c exists,
         naming the smallest feasible |v̇|max, and :class:`InvalidRequest` for
         non-finite or non-positive inputs. D = 0 gives a profile that stays put.
+        ``resolution`` [s], the output sample spacing, bounds |c| (module doc);
+        it must be at most T·MAX_PARAMETER_STEP / (4π), so that the bound is at
+        least 1/2 > c* and never makes a feasible request infeasible.
         """
         try:
             duration = check_duration(duration)
@@ -75,6 +98,10 @@ class CycloidProfile:
             raise InvalidRequest(f"max_acceleration must be a finite number > 0 m/s^2, got {max_acceleration}")
         if root not in ROOTS:
             raise InvalidRequest(f"cycloid root must be one of {ROOTS}, got {root!r}")
+        # Without a grid, |c| stays a little below 1 all the same: at |c| = 1 the law is singular.
+        c_max = 1.0 - 1e-9 if resolution is None else cls.max_abs_c(duration, float(resolution))
+        if not 0.5 - 1e-12 <= c_max < 1.0:
+            raise InvalidRequest(f"output resolution {resolution} s is too coarse for a cycloid of {duration:g} s")
         a = duration / (2.0 * np.pi)
         if distance == 0.0:
             return cls(a=a, b=0.0, c=0.0, duration=duration, distance=0.0)
@@ -87,6 +114,10 @@ class CycloidProfile:
             )
         if target >= H_STAR:
             c = C_STAR
+        elif _h(c_max if root == "upper" else -c_max) > target:  # the root lies beyond the bound
+            c = c_max if root == "upper" else -c_max
+            b = distance / (np.pi * a * (2.0 + c))  # eq. (8)
+            return cls(a=a, b=float(b), c=float(c), duration=duration, distance=distance, capped=True)
         elif root == "upper":
             c = brentq(lambda x: _h(x) - target, C_STAR, 1.0, xtol=1e-15, rtol=4 * np.finfo(float).eps)
         else:
