@@ -29,6 +29,28 @@ class Jump:
 
 
 @dataclass(frozen=True)
+class AccelerationStep:
+    """A step change of joint acceleration at ``time``, velocities continuous: the base wrench steps with it.
+
+    A sampled trajectory holds one side only: an output sample at ``time``
+    carries the ``after`` side, for q̈ and for the wrench alike.
+    """
+
+    time: float  # [s]
+    acceleration_before: np.ndarray  # q̈(t⁻), (m,) [rad/s² | m/s²]
+    acceleration_after: np.ndarray  # q̈(t⁺)
+    force_before: np.ndarray  # F₀(t⁻) [N]
+    force_after: np.ndarray  # F₀(t⁺) [N]
+    moment_before: np.ndarray  # N₀(t⁻) [N m]
+    moment_after: np.ndarray  # N₀(t⁺) [N m]
+
+    @property
+    def size(self) -> float:
+        """max_i |Δq̈_i| [rad/s² | m/s²]."""
+        return float(np.max(np.abs(self.acceleration_after - self.acceleration_before)))
+
+
+@dataclass(frozen=True)
 class StepRecord:
     """The per-step optimiser's own view: (F₀, N₀) at each step end (left limit)."""
 
@@ -58,6 +80,10 @@ class PlanSummary:
     end_speed: float  # max |q̇_i| of the last sample (for `report`: before its final stop, itself a jump)
     planning_time: float  # wall time [s]; for `combined` via plan_cases, with the force and moment plans it needs
     evaluations: int  # base-wrench evaluations spent planning
+    acceleration_step_count: int = 0  # instants where q̈ steps (velocities continuous), e.g. `local`'s step boundaries
+    max_acceleration_step: float = 0.0  # largest max_i |Δq̈_i| of one step [rad/s² | m/s²]
+    max_force_step: float = 0.0  # largest |ΔF₀| of one step [N]
+    max_moment_step: float = 0.0  # largest |ΔN₀| of one step [N m]
 
     def as_dict(self) -> dict:
         return {k: (dict(v) if isinstance(v, dict) else v) for k, v in self.__dict__.items()}
@@ -89,6 +115,7 @@ class Plan:
     steps: StepRecord | None = None
     executable: bool = True
     notes: tuple[str, ...] = field(default_factory=tuple)
+    acceleration_steps: tuple[AccelerationStep, ...] = ()
 
     @property
     def joint_names(self) -> list[str]:
@@ -143,6 +170,7 @@ def assemble(
     executable: bool = True,
     notes: tuple[str, ...] = (),
     combined: CostWeights | None = None,
+    acceleration_steps: tuple[AccelerationStep, ...] = (),
 ) -> Plan:
     """Evaluate the base reaction at the samples and summarise; ``started`` = time.perf_counter() at start."""
     dyn = inverse_dynamics(problem.chain, q, qd, qdd)
@@ -177,6 +205,12 @@ def assemble(
         end_speed=float(np.max(np.abs(qd[-1]))),
         planning_time=time.perf_counter() - started,
         evaluations=int(evaluations),
+        acceleration_step_count=len(acceleration_steps),
+        max_acceleration_step=max((a.size for a in acceleration_steps), default=0.0),
+        max_force_step=max((float(np.linalg.norm(a.force_after - a.force_before)) for a in acceleration_steps),
+                           default=0.0),
+        max_moment_step=max((float(np.linalg.norm(a.moment_after - a.moment_before)) for a in acceleration_steps),
+                            default=0.0),
     )
     return Plan(
         problem=problem,
@@ -197,6 +231,7 @@ def assemble(
         steps=steps,
         executable=executable,
         notes=tuple(notes) + problem.notes(),
+        acceleration_steps=tuple(acceleration_steps),
     )
 
 

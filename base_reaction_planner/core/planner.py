@@ -12,6 +12,7 @@ from .methods.global_optimal import plan_global
 from .model.workspace import reach_bound
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
+from .resolution import check_resolved
 from .methods.stepwise import plan_stepwise
 
 METHODS = ("global", "local", "report", "fixed", "pinv")
@@ -39,8 +40,10 @@ def validate(problem: PlanningProblem) -> None:
     4. ``InfeasibleTiming``: no timing law meets T and the acceleration bound
        — here (``problem.path()`` builds the law; a law's own feasibility
        checks belong to this step);
-    5. ``SingularPath``, then ``GoalUnreachable`` for IK failing along the
+    5. ``SingularPath``, and ``GoalUnreachable`` for IK failing along the
        line (it leaves the workspace between its ends) — while a method runs;
+       ``SingularPath`` also for a plan its output grid does not resolve
+       (:func:`.resolution.check_resolved`);
     6. ``JointLimitViolation`` — the method, then :func:`check_limits`.
     """
     bound = reach_bound(problem.chain)
@@ -105,7 +108,7 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = "co
         return plan_cases(problem, method, ("combined",))["combined"]
     if weights is None:
         weights = case_weights(cost)
-    return check_limits(_run(problem, method, cost, weights, None))
+    return check_limits(check_resolved(_run(problem, method, cost, weights, None)))
 
 
 def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
@@ -123,7 +126,7 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
         if method in COST_FREE_METHODS:
             out["combined"] = out["force"].with_cost("combined", combined)
         else:
-            plan_c = check_limits(_run(problem, method, "combined", combined, combined))
+            plan_c = check_limits(check_resolved(_run(problem, method, "combined", combined, combined)))
             spent = plan_c.summary.planning_time + force.summary.planning_time + moment.summary.planning_time
             out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent))
     return {case: out[case] for case in cases}

@@ -17,8 +17,9 @@ from .redundancy import JointSplit, Resolver
 
 STEP_SOLVERS = ("newton", "hooke_jeeves")
 
-MIN_SAMPLE_INTERVALS = 32
-"""The output grid has at least this many intervals: a motion shorter than 32 sample periods is sampled finer."""
+MIN_SAMPLE_INTERVALS = 64
+"""The output grid has at least this many intervals: a motion shorter than 64 sample periods is sampled finer
+(so that the cycloid's bound on |c| for the grid stays above c*, see path.cycloid)."""
 
 
 @dataclass(frozen=True)

@@ -67,7 +67,10 @@ class Resolver:
     max_iterations: int = 30
 
     def _check_condition(self, jn: np.ndarray, t: np.ndarray, q: np.ndarray) -> None:
-        cond = np.linalg.cond(jn)
+        finite = np.all(np.isfinite(jn), axis=(1, 2))
+        cond = np.full(jn.shape[0], np.inf)
+        if np.any(finite):
+            cond[finite] = np.linalg.cond(jn[finite])
         bad = ~(cond <= self.max_condition)
         if np.any(bad):
             k = int(np.argmax(bad))
@@ -92,11 +95,16 @@ class Resolver:
             if np.all(err <= self.tolerance):
                 self._check_condition(jac[:, :, non], t, q)
                 return q, jac
+            if not np.all(np.isfinite(err)):
+                break  # diverged
             try:
-                q[:, non] += np.linalg.solve(jac[:, :, non], residual[:, :, None])[:, :, 0]
+                step = np.linalg.solve(jac[:, :, non], residual[:, :, None])[:, :, 0]
             except np.linalg.LinAlgError:
                 self._check_condition(jac[:, :, non], t, q)
                 raise
+            if not np.all(np.isfinite(step)):
+                break  # diverged: no finite Newton step
+            q[:, non] += step
         self._check_condition(jac[:, :, non], t, q)
         k = int(np.argmax(err))
         raise GoalUnreachable(

@@ -75,6 +75,7 @@ class SplineBasis:
         if zero_end_acceleration:
             rows.append(d2(ends))
         basis = null_space(np.vstack(rows))
+        t = np.clip(t, 0.0, duration)  # the last breakpoint may round below T: no NaN from extrapolate=False there
         return cls(spline(t) @ basis, d1(t) @ basis, d2(t) @ basis, intervals)
 
     @property

@@ -27,7 +27,7 @@ from .hooke_jeeves import hooke_jeeves
 from ..model.newton_euler import base_wrench
 from ..path.line import StraightLinePath
 from .piecewise import Segment, sample_segments, shape_functions
-from ..plan import Plan, StepRecord, assemble, jump_at
+from ..plan import AccelerationStep, Plan, StepRecord, assemble, jump_at
 from ..problem import PlanningProblem
 from ..model.kinematics import chain_motion, jacobian_of_motion
 from ..redundancy import Resolver
@@ -195,6 +195,31 @@ def _sample(problem: PlanningProblem, path: StraightLinePath, resolver: Resolver
     return t, q, qd, qdd
 
 
+def acceleration_steps(problem: PlanningProblem, path: StraightLinePath, resolver: Resolver,
+                       segments: list[Segment], knot_q: list[np.ndarray]) -> tuple[AccelerationStep, ...]:
+    """The q̈ steps at the boundaries between velocity-continuous segments (``local``).
+
+    q̇_r is continuous there but q̈_r = C ḟ is not; q̈_n follows by eq. (20) on
+    either side, and so does the base wrench.
+    """
+    chain = problem.chain
+    out = []
+    for j in range(1, len(segments)):
+        t_b = segments[j].start
+        q = np.asarray(knot_q[j], dtype=float)[None]
+        _, v, a = path.evaluate(t_b)
+        _, qdr, before_r = segments[j - 1].end_state()
+        after_r = segments[j].evaluate(t_b)[2][0]
+        qd = resolver.velocities(q, v, qdr[None])
+        sides = resolver.accelerations(np.vstack([q, q]), np.vstack([qd, qd]), np.vstack([a, a]),
+                                       np.vstack([before_r, after_r]))
+        if np.max(np.abs(sides[1] - sides[0])) <= 1e-12 * max(1.0, float(np.max(np.abs(sides)))):
+            continue
+        force, moment = base_wrench(chain, np.vstack([q, q]), np.vstack([qd, qd]), sides)
+        out.append(AccelerationStep(float(t_b), sides[0], sides[1], force[0], force[1], moment[0], moment[1]))
+    return tuple(out)
+
+
 def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, method: str,
                   combined: CostWeights | None = None) -> Plan:
     """Plan with the per-step scheme; ``method`` is ``"report"`` or ``"local"``."""
@@ -281,9 +306,20 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
             f"not executable: the redundant joint velocity jumps at {len(jumps)} instants (step boundaries, "
             "the start, and the stop at T); each jump is an impulse on the base listed in `jumps`"
         )
+        steps_q = ()
     else:
         notes.append(f"velocity-continuous; braking phase from t = {brake_start:.4g} s brings the arm to rest at T")
+        steps_q = acceleration_steps(problem, path, resolver, segments, knot_q)
+        if steps_q:
+            largest = max(steps_q, key=lambda s: s.size)
+            force_step = max(float(np.linalg.norm(s.force_after - s.force_before)) for s in steps_q)
+            notes.append(
+                f"joint accelerations step at {len(steps_q)} step boundaries (velocities are continuous): largest "
+                f"step {largest.size:.4g} rad/s^2 (m/s^2 for a prismatic joint) at t = {largest.time:.4g} s, largest base-force step "
+                f"{force_step:.4g} N; a trajectory point at a boundary carries the value just after it, for the "
+                "accelerations and the base wrench alike"
+            )
     steps = StepRecord(np.array(step_t), np.array(step_f).reshape(-1, 3), np.array(step_n).reshape(-1, 3),
                        np.array(step_evals, dtype=int))
     return assemble(problem, method, cost, weights, t, qs, qd, qdd, started, evaluations, tuple(jumps), steps,
-                    executable=continuous, notes=tuple(notes), combined=combined)
+                    executable=continuous, notes=tuple(notes), combined=combined, acceleration_steps=steps_q)

@@ -21,11 +21,12 @@ As D → 0 or |v̇|max ≫ the minimum, |c| → 1 and the profile degenerates: t
 acceleration is concentrated in a pulse far shorter than any output grid
 (at t ≈ 0 and T for c → 1, at T/2 for c → −1), which a sampled plan would
 miss. ``resolution`` (the output sample spacing δ) bounds |c| so that it
-cannot: since dt/dp = a(1 − c cos p) ≥ a(1 − |c|), an interval of δ spans at
-most δ / (a(1 − |c|)) of p, and |c| ≤ 1 − δ / (a·MAX_PARAMETER_STEP) keeps that
-at most MAX_PARAMETER_STEP. A root beyond the bound is replaced by the bound
-itself (``capped``): eq. (8) then fixes b, and the peak acceleration, eq. (6a),
-is below the requested |v̇|max (an upper bound, not a target).
+cannot. Near |c| = 1 the pulse of v̇ = b sin p / (a(1 − c cos p)) is
+√(2(1 − |c|)) wide in p, where p advances at its slowest, dt/dp = a(1 − |c|):
+it lasts W = √2 a (1 − |c|)^{3/2}. |c| is kept to W ≥ PULSE_INTERVALS · δ (4 δ). A
+root beyond that bound is replaced by the bound itself (``capped``): eq. (8)
+then fixes b, and the peak acceleration, eq. (6a), is below the requested
+|v̇|max (an upper bound, not a target). The report's example has W = 4.3 δ.
 """
 
 from __future__ import annotations
@@ -46,8 +47,8 @@ H_STAR = float(np.sqrt(1.0 - C_STAR**2) * (2.0 + C_STAR))
 
 ROOTS = ("upper", "lower")
 
-MAX_PARAMETER_STEP = np.pi / 8
-"""Largest change of the cycloid parameter p [rad] in one output interval (see ``resolution``)."""
+PULSE_INTERVALS = 4.0
+"""The acceleration pulse spans at least this many output intervals (see ``resolution``)."""
 
 
 def _h(c: float) -> float:
@@ -72,8 +73,9 @@ class CycloidProfile:
 
     @staticmethod
     def max_abs_c(duration: float, resolution: float) -> float:
-        """The bound on |c| that keeps every output interval of ``resolution`` [s] within MAX_PARAMETER_STEP of p."""
-        return 1.0 - 2.0 * np.pi * resolution / (duration * MAX_PARAMETER_STEP)
+        """The bound on |c| for which the acceleration pulse lasts PULSE_INTERVALS outputs of ``resolution`` [s]."""
+        a = duration / (2.0 * np.pi)
+        return 1.0 - (PULSE_INTERVALS * resolution / (np.sqrt(2.0) * a)) ** (2.0 / 3.0)
 
     @classmethod
     def solve(cls, duration: float, distance: float, max_acceleration: float, root: str = "upper",
@@ -84,8 +86,8 @@ class CycloidProfile:
         naming the smallest feasible |v̇|max, and :class:`InvalidRequest` for
         non-finite or non-positive inputs. D = 0 gives a profile that stays put.
         ``resolution`` [s], the output sample spacing, bounds |c| (module doc);
-        it must be at most T·MAX_PARAMETER_STEP / (4π), so that the bound is at
-        least 1/2 > c* and never makes a feasible request infeasible.
+        it must be at most T / 64, so that the bound is at least 1/2 > c* and
+        never makes a feasible request infeasible.
         """
         try:
             duration = check_duration(duration)
