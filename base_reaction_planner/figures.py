@@ -41,7 +41,7 @@ BASELINE_METHODS = ("fixed", "pinv")
 
 DEFAULT_FOOTNOTE = (
     "Arm: the report's NASA 4-DOF example. Link lengths, masses and inertias are this project's assumptions "
-    "(shared/design/reference-arm.md), not the report's data."
+    "(docs/reference-arm.md), not the report's data."
 )
 
 CASES = ("force", "moment", "combined")

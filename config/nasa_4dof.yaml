@@ -4,7 +4,7 @@
 # The report gives the kinematics but NO link lengths, masses or inertias.
 # l1 = 0.5 m, l2 = l3 = 1.0 m, the two 10 kg links with COM at (-0.5, 0, 0)
 # and inertia diag(0.01, 10/12, 10/12) kg m^2, and the start configuration
-# are ASSUMPTIONS of this project (shared/design/reference-arm.md), not the
+# are ASSUMPTIONS of this project (docs/reference-arm.md), not the
 # report's data.
 #
 # Read by the node (--params-file) and by base-reaction-plan (--config).

@@ -5,7 +5,7 @@ spline) are computed at most once per pytest process through ``functools.cache``
 shared by every test module that asks for them. Plans are frozen dataclasses; tests
 must not modify their arrays.
 
-Everything here is built from the spec (issue 2/4, the report's §8.1, reference-arm.md),
+Everything here is built from the spec (issue 2/4, the report's §8.1, docs/reference-arm.md),
 never from outputs of the code under test.
 """
 
@@ -23,7 +23,7 @@ from base_reaction_planner.core import planner
 from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
 
-# §8.1 of the report (and reference-arm.md): the example every method is run on.
+# §8.1 of the report (and docs/reference-arm.md): the example every method is run on.
 REPORT_START = np.array([0.0, 0.37183426, -1.10714872, 2.1639961])
 REPORT_GOAL = np.array([1.2, -0.5, 0.2])
 REPORT_DURATION = 2.0

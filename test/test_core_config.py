@@ -43,7 +43,7 @@ def test_defaults_cover_every_parameter_once():
 
 
 def test_shipped_config_is_the_report_s_example():
-    """reference-arm.md §"The motion (§8.1)"."""
+    """docs/reference-arm.md §"The motion of §8.1"."""
     params = config.read_params_file(CONFIG)
     np.testing.assert_allclose(params["start_positions"], [0.0, 0.37183426, -1.10714872, 2.1639961], rtol=0, atol=0)
     np.testing.assert_allclose(params["goal"], [1.2, -0.5, 0.2], rtol=0, atol=0)

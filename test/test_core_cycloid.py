@@ -1,6 +1,6 @@
 """The end-effector timing law of §5: the cycloid, its two roots, and the errors it raises.
 
-Spec facts used (issue 2, the report, errata.md): T = 2πa (7), D = πab(2 + c) (8),
+Spec facts used (issue 2, the report, docs/equations.md): T = 2πa (7), D = πab(2 + c) (8),
 |v̇|max = b / (a√(1 − c²)) (6a), t = a(p − c sin p) (4), v = b(1 − cos p) (3),
 v̇ = b sin p / (a(1 − c cos p)) (6), the acceleration peak at p = arccos c; for the
 §8.1 example a = 0.3183, b = 0.3891, c = 0.7914 (report's root, to 4 decimals), the
@@ -26,7 +26,7 @@ from base_reaction_planner.core.problem import PlanningProblem
 T = REPORT_DURATION
 A_MAX = REPORT_MAX_ACCELERATION
 START_POINT = kin.forward_kinematics(ref.nasa_4dof(), REPORT_START)
-D = float(np.linalg.norm(REPORT_GOAL - START_POINT))  # |r_f − r_i| ≈ 1.0863 m (reference-arm.md)
+D = float(np.linalg.norm(REPORT_GOAL - START_POINT))  # |r_f − r_i| ≈ 1.0863 m (docs/reference-arm.md)
 
 
 def _h_star() -> float:

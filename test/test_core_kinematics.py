@@ -3,10 +3,10 @@
 What these tests prove:
 
 * ``forward_kinematics`` / ``end_effector_pose`` of the report's arm equal the
-  closed form (A.7) (with the errata's corrected P_x) and the product of the
+  closed form (A.7) (with the corrected P_x of docs/equations.md) and the product of the
   printed matrices (A.2)–(A.6), at random configurations, to 1e-12.
 * ``jacobian`` of the report's arm equals the printed J_n, J_r (A.9)–(A.10)
-  read as the errata says, to 1e-12.
+  read as docs/equations.md says, to 1e-12.
 * For the report's arm and for a 7-joint arm with a prismatic joint, offsets and
   base/tool transforms: J is the derivative of FK, J̇ is the time derivative of J
   along q + t q̇ (central differences), ``bias_acceleration`` is J̇ q̇, and batch
@@ -27,7 +27,7 @@ from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.model.chain import PRISMATIC
 
-L1, L2, L3 = 0.5, 1.0, 1.0  # reference-arm.md, independent of reference_arm.py
+L1, L2, L3 = 0.5, 1.0, 1.0  # docs/reference-arm.md, independent of reference_arm.py
 
 
 def random_configurations(chain, n, rng):
@@ -53,7 +53,7 @@ def _trig(q):
 
 
 def closed_form_pose(q, l1=L1, l2=L2, l3=L3):
-    """T₄ of eq. (A.7); P_x with the S₃ restored (errata)."""
+    """T₄ of eq. (A.7); P_x with the S₃ restored (docs/equations.md)."""
     (S1, S2, S3, S4), (C1, C2, C3, C4) = _trig(q)
     n = [
         C1 * (C2 * C3 * C4 + S2 * S4) - S1 * S3 * C4,
@@ -94,7 +94,7 @@ def printed_a_matrices(q, l1=L1, l2=L2, l3=L3):
 def closed_form_jacobian(q, l2=L2, l3=L3):
     """[J_r | J_n] of (A.9)–(A.10), columns q₁ … q₄.
 
-    Printed "1/3" reads l₃, "1/2" and "L₂" read l₂ (errata).
+    Printed "1/3" reads l₃, "1/2" and "L₂" read l₂ (docs/equations.md).
     """
     (S1, S2, S3, S4), (C1, C2, C3, C4) = _trig(q)
     j_r = [  # (A.10): column for q1

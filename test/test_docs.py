@@ -42,3 +42,48 @@ def test_readme_commands_exist():
     for target in re.findall(r"^make (\w+)", README, re.M):
         assert re.search(rf"^{target}:", makefile, re.M), f"make {target} is in the README but not the Makefile"
     assert "make test" in (ROOT / ".ci" / "run").read_text()
+
+
+# --- what the repository cites is in the repository ------------------------------------------
+
+SCANNED_SUFFIXES = {".py", ".md", ".yaml", ".yml", ".srv", ".txt", ".cfg", ".xml", ".toml"}
+SKIPPED_DIRS = {".venv", "build", "install", "log", "out", ".git", "__pycache__", ".pytest_cache", ".ruff_cache",
+                ".hypothesis", "mutants"}
+CITED_PATH = re.compile(
+    r"(?<![\w/.-])((?:docs|config|test|benchmarks|tools|launch|interfaces|base_reaction_planner|core|resource)"
+    r"/[\w./-]*\w)")
+
+
+def _repository_texts():
+    for path in sorted(ROOT.rglob("*")):
+        if path.is_file() and (path.suffix in SCANNED_SUFFIXES or path.name in ("Makefile", "run")) \
+                and not SKIPPED_DIRS & set(path.relative_to(ROOT).parts):
+            yield path, path.read_text(errors="replace")
+
+
+def test_every_cited_repository_path_exists():
+    """Docs, code comments and docstrings, configs and figure footnotes cite files that a clone has."""
+    missing = []
+    for path, text in _repository_texts():
+        for match in CITED_PATH.finditer(text):
+            cited = match.group(1).rstrip(".")
+            if "*" in text[match.end():match.end() + 2]:  # a glob pattern, not a path
+                continue
+            if not ((ROOT / cited).exists() or (ROOT / "base_reaction_planner" / cited).exists()):
+                missing.append(f"{path.relative_to(ROOT)} cites {cited}")
+    assert not missing, missing
+
+
+def test_nothing_cites_the_design_folder_outside_the_repository():
+    banned = re.compile(r"shared/(?:design|seed)|errata\.md")
+    offenders = [str(path.relative_to(ROOT)) for path, text in _repository_texts()
+                 if path.name != "test_docs.py" and banned.search(text)]
+    assert not offenders, offenders
+
+
+def test_the_figure_footnote_cites_the_reference_arm_doc():
+    from base_reaction_planner.figures import DEFAULT_FOOTNOTE
+
+    cited = CITED_PATH.findall(DEFAULT_FOOTNOTE)
+    assert cited == ["docs/reference-arm.md"], cited
+    assert (ROOT / cited[0]).is_file()

@@ -33,6 +33,7 @@ from base_reaction_planner.core.cost import COST_CASES
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import reference_arm as ref
+from base_reaction_planner.core.model.vectors import norm
 from base_reaction_planner.core.model.workspace import reach_bound
 from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
 
@@ -111,7 +112,7 @@ def cases(draw, seven: bool, methods):
     method = draw(st.sampled_from(methods))
     max_steps = {"report": 4, "local": 40}.get(method, 40)
     time_step = duration / draw(st.floats(0.5, max_steps)) if method in ("report", "local") else 0.1
-    distance = np.linalg.norm(goal - kin.forward_kinematics(chain, start))
+    distance = norm(goal - kin.forward_kinematics(chain, start))
     need = 4.0 * np.pi * distance / (2.2018 * duration**2)  # the cycloid's least |v̇|max
     max_acceleration = draw(st.one_of(log_uniform(1e-3, 1e4), st.floats(0.5, 50.0).map(lambda x: x * need + 1e-9)))
     return Case(tuple(start.tolist()), tuple(goal.tolist()), duration, max_acceleration, max(time_step, 1e-4),
@@ -135,20 +136,20 @@ def plan_and_check(case: Case):
     return plan
 
 
-@settings(FUZZ, max_examples=120)
+@settings(FUZZ, max_examples=200)
 @given(cases(False, ("fixed", "pinv", "local", "fixed", "pinv", "local", "global")))
 def test_cheap_methods_on_the_report_arm(case):
     plan_and_check(case)
 
 
-@settings(FUZZ, max_examples=12)
+@settings(FUZZ, max_examples=20)
 @given(cases(False, ("report", "global")))
 def test_report_and_global_on_the_report_arm(case):
     assume(case.method != "global" or case.cost != "combined")  # three global plans in one: left to the cheap test
     plan_and_check(case)
 
 
-@settings(FUZZ, max_examples=25)
+@settings(FUZZ, max_examples=40)
 @given(cases(True, ("fixed", "pinv", "local", "global")))
 def test_every_method_on_the_seven_joint_chain(case):
     plan_and_check(case)

@@ -10,6 +10,7 @@ from .model.chain import SerialChain
 from .path.cycloid import ROOTS, CycloidProfile
 from .errors import InvalidRequest, InvalidStartState
 from .model.kinematics import forward_kinematics
+from .model.vectors import norm
 from .path.line import StraightLinePath
 from .path.timing import TimingLaw
 from .redundancy import JointSplit, Resolver
@@ -123,7 +124,7 @@ class PlanningProblem:
     @property
     def distance(self) -> float:
         """D = |r_f − r_i| [m]."""
-        return float(np.linalg.norm(self.goal - self.start_point))
+        return norm(self.goal - self.start_point)
 
     @property
     def is_zero_motion(self) -> bool:
@@ -143,7 +144,7 @@ class PlanningProblem:
         cycloid meets the duration and acceleration bound.
         """
         start = self.start_point
-        distance = float(np.linalg.norm(self.goal - start))
+        distance = norm(self.goal - start)
         law = self.timing_law
         if law is None:
             law = CycloidProfile.solve(self.duration, distance, self.max_acceleration, self.settings.cycloid_root,

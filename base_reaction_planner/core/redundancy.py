@@ -1,6 +1,6 @@
 """Redundancy resolution: split q into q_n and q_r, solve q_n along r(t) (§6.1).
 
-Eqs. (18)–(20) in their corrected form (errata):
+Eqs. (18)–(20) in their corrected form (docs/equations.md):
 
 * (18) Δq_n = J_n⁻¹ (Δr − J_r Δq_r), iterated on the residual r(t) − g(q)
   until it is below ``tolerance`` (the exact IK that keeps E on the line);

@@ -20,3 +20,12 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def matvec(m: np.ndarray, v: np.ndarray) -> np.ndarray:
     """m @ v for batches m (..., 3, 3) and v (..., 3)."""
     return (m @ v[..., None])[..., 0]
+
+
+def norm(v) -> float:
+    """|v| of one vector without overflow or underflow in the squares (a goal may be 1e200 m away)."""
+    v = np.asarray(v, dtype=float)
+    scale = float(np.max(np.abs(v))) if v.size else 0.0
+    if scale == 0.0 or not np.isfinite(scale):
+        return scale
+    return scale * float(np.sqrt(np.sum((v / scale) ** 2)))

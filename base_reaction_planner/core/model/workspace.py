@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .chain import PRISMATIC, SerialChain
+from .vectors import norm
 
 
 @dataclass(frozen=True)
@@ -30,7 +31,7 @@ class ReachBound:
 
     def excess(self, point) -> float:
         """How far ``point`` lies outside the ball [m]; ≤ 0 inside."""
-        return float(np.linalg.norm(np.asarray(point, dtype=float) - self.centre) - self.radius)
+        return norm(np.asarray(point, dtype=float) - self.centre) - self.radius
 
 
 def reach_bound(chain: SerialChain) -> ReachBound:

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model.vectors import norm
 from .timing import TimingLaw
 
 
@@ -29,8 +30,8 @@ class StraightLinePath:
     def direction(self) -> np.ndarray:
         """Unit vector u from r_i to r_f (zero for D = 0)."""
         delta = self.goal - self.start
-        norm = np.linalg.norm(delta)
-        return delta / norm if norm > 0.0 else np.zeros(3)
+        length = norm(delta)
+        return delta / length if length > 0.0 else np.zeros(3)
 
     def evaluate(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(r, v, v̇), each (N, 3), at times t [s] (a scalar gives N = 1)."""
