@@ -265,3 +265,21 @@ def test_a_line_too_close_to_a_singularity_for_the_grid_is_a_singular_path():
     assert "cond(J_n)" in str(info.value) and "sample_period" in str(info.value)
     plan = _quiet_plan(PlanningProblem(ARM, REPORT_START, goal, 1.0, need / 50), "fixed")  # slower: resolved
     assert not ORACLE.check(motion_of_plan(plan))
+
+
+def test_an_unlimited_prismatic_joint_still_has_a_finite_reach_bound():
+    """Found by hypothesis: the 7-joint chain (prismatic joint without limits) took a goal 8e305 m away to IK,
+    which overflowed (RuntimeWarning, then nothing useful)."""
+    from chains import seven_dof_chain
+
+    from base_reaction_planner.core.model.workspace import MAX_REACH
+
+    chain = seven_dof_chain()
+    assert reach_bound(chain).radius == MAX_REACH
+    start = np.full(7, 0.3)
+    goal = kin.forward_kinematics(chain, start) + [0.0, 0.0, 7.9e305]
+    problem = PlanningProblem(chain, start, goal, 1.0, 1e307, ("joint_2", "joint_5", "joint_6", "joint_7"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(GoalUnreachable):
+            planner.plan(problem, "pinv", "force")

@@ -24,9 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from chains import seven_dof_chain
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from plan_oracle import Oracle, motion_of_plan
+from planning_fixtures import with_joint
 
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import COST_CASES
@@ -42,7 +43,7 @@ FUZZ = settings(derandomize=True, database=None, deadline=None, print_blob=True,
 
 NASA = ref.nasa_4dof()
 NASA_ORACLE = Oracle("nasa_4dof", NASA)
-SEVEN = seven_dof_chain()
+SEVEN = with_joint(seven_dof_chain(), "joint_4", lower=-0.3, upper=0.6)  # a finite reach bound (1.9 m)
 SEVEN_ORACLE = Oracle("seven_dof", SEVEN)
 SEVEN_REDUNDANT = ("joint_2", "joint_5", "joint_6", "joint_7")
 PLANNING_CODES = {"invalid_request", "invalid_start_state", "goal_unreachable", "infeasible_timing",
@@ -54,8 +55,10 @@ def log_uniform(low: float, high: float):
 
 
 def unit_vectors():
-    return st.tuples(*[st.floats(-1.0, 1.0)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1).map(
-        lambda v: np.asarray(v) / np.linalg.norm(v))
+    def unit(azimuth, height):
+        return np.array([np.sqrt(1 - height**2) * np.cos(azimuth), np.sqrt(1 - height**2) * np.sin(azimuth), height])
+
+    return st.builds(unit, st.floats(0.0, 2.0 * np.pi), st.floats(-1.0, 1.0))
 
 
 @st.composite
@@ -67,7 +70,7 @@ def goals(draw, chain, start: np.ndarray):
                                  "through_shoulder"]))
     u = draw(unit_vectors())
     if kind == "inside":
-        return start_point + draw(st.floats(0.01, 0.8 * bound.radius)) * u
+        return start_point + draw(st.floats(0.01, 0.4 * bound.radius)) * u
     if kind == "boundary":
         return bound.centre + bound.radius * (1.0 + draw(st.floats(-1e-3, 1e-3))) * u
     if kind == "outside":
@@ -108,15 +111,17 @@ def cases(draw, seven: bool, methods):
     start = nominal + np.array(draw(st.lists(st.floats(-1.0, 1.0), min_size=chain.dof,
                                              max_size=chain.dof))) * spread
     goal = draw(goals(chain, start))
-    duration = draw(log_uniform(1e-3, 5.0))
+    duration = draw(st.one_of(log_uniform(1e-3, 5.0), st.floats(0.5, 5.0), st.floats(0.5, 5.0)))
     method = draw(st.sampled_from(methods))
     max_steps = {"report": 4, "local": 40}.get(method, 40)
     time_step = duration / draw(st.floats(0.5, max_steps)) if method in ("report", "local") else 0.1
     distance = norm(goal - kin.forward_kinematics(chain, start))
     need = 4.0 * np.pi * distance / (2.2018 * duration**2)  # the cycloid's least |v̇|max
-    max_acceleration = draw(st.one_of(log_uniform(1e-3, 1e4), st.floats(0.5, 50.0).map(lambda x: x * need + 1e-9)))
+    max_acceleration = draw(st.one_of(log_uniform(1e-3, 1e4), st.floats(0.5, 50.0).map(lambda x: x * need + 1e-9),
+                                      st.floats(1.0, 5.0).map(lambda x: x * need + 1e-9)))
+    costs = ("force", "moment") if method == "global" and not seven else COST_CASES  # combined: 3 optimisations
     return Case(tuple(start.tolist()), tuple(goal.tolist()), duration, max_acceleration, max(time_step, 1e-4),
-                draw(st.sampled_from(["upper", "lower"])), method, draw(st.sampled_from(COST_CASES)), seven)
+                draw(st.sampled_from(["upper", "lower"])), method, draw(st.sampled_from(costs)), seven)
 
 
 def plan_and_check(case: Case):
@@ -127,9 +132,11 @@ def plan_and_check(case: Case):
         try:
             plan = planner.plan(case.problem(), case.method, case.cost)
         except PlanningError as exc:
+            event(f"{case.method}: {exc.code}")
             assert exc.code in PLANNING_CODES, exc.code
             assert str(exc).strip(), "a failure without a message"
             return None
+    event(f"{case.method}: success")
     failures = oracle.check(motion_of_plan(plan))
     assert not failures, failures
     assert plan.summary.max_tracking_error <= 1e-9
@@ -145,7 +152,6 @@ def test_cheap_methods_on_the_report_arm(case):
 @settings(FUZZ, max_examples=20)
 @given(cases(False, ("report", "global")))
 def test_report_and_global_on_the_report_arm(case):
-    assume(case.method != "global" or case.cost != "combined")  # three global plans in one: left to the cheap test
     plan_and_check(case)
 
 

@@ -23,7 +23,7 @@ import re
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from plan_oracle import Motion, Oracle
 from ros_helpers import RosRig, trajectory_arrays, wrench_arrays
@@ -48,46 +48,63 @@ def planner():
         yield rig.start_planner({"wrench_publish_mode": "burst"})
 
 
-def _numbers(good):
-    """A request number: mostly ``good``, sometimes 0 (the parameter) or malformed."""
-    return st.one_of(good, good, good, st.just(0.0), st.sampled_from([math.nan, math.inf, -math.inf, -1.0]))
+def _unit(draw):
+    azimuth, height = draw(st.floats(0.0, 2.0 * np.pi)), draw(st.floats(-1.0, 1.0))
+    return np.array([np.sqrt(1 - height**2) * np.cos(azimuth), np.sqrt(1 - height**2) * np.sin(azimuth), height])
+
+
+BAD_NUMBERS = st.sampled_from([math.nan, math.inf, -math.inf, -1.0])
 
 
 @st.composite
 def requests(draw):
+    """Request fields; about one in four has one malformed field, one in ten a zero (parameter) one."""
     start = draw(st.one_of(
-        st.just([]), st.just([]),
-        st.lists(st.floats(-0.3, 0.3), min_size=4, max_size=4).map(lambda d: (Q0 + np.array(d)).tolist()),
-        st.lists(st.floats(-0.1, 0.1), min_size=3, max_size=5).map(lambda d: (Q0[:len(d)] + np.array(d)).tolist()
-                                                                 if len(d) <= 4 else [0.0] * len(d)),
-        st.just([0.0, math.nan, -1.1, 2.16])))
-    u = np.array(draw(st.tuples(*[st.floats(-1.0, 1.0)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1)))
-    u /= np.linalg.norm(u)
-    kind = draw(st.sampled_from(["near", "near", "near", "at_start", "micro", "outside", "boundary", "shoulder",
-                                 "zero", "bad"]))
+        st.just([]),
+        st.lists(st.floats(-0.3, 0.3), min_size=4, max_size=4).map(lambda d: (Q0 + np.array(d)).tolist())))
+    u = _unit(draw)
+    kind = draw(st.sampled_from(["near", "near", "near", "near", "at_start", "micro", "outside", "boundary",
+                                 "shoulder", "zero"]))
+    start_point = forward_kinematics(CHAIN, np.array(start)) if start else START_POINT
     goal = {
-        "near": lambda: START_POINT + draw(st.floats(0.02, 0.6)) * u,
-        "at_start": lambda: START_POINT.copy(),
-        "micro": lambda: START_POINT + draw(st.floats(1e-9, 5e-6)) * u,
+        "near": lambda: start_point + draw(st.floats(0.02, 0.6)) * u,
+        "at_start": lambda: start_point.copy(),
+        "micro": lambda: start_point + draw(st.floats(1e-9, 5e-6)) * u,
         "outside": lambda: SHOULDER + draw(st.floats(2.01, 6.0)) * u,
         "boundary": lambda: SHOULDER + draw(st.floats(1.995, 2.005)) * u,
-        "shoulder": lambda: 2.0 * SHOULDER - START_POINT + draw(st.floats(0.0, 0.02)) * u,
+        "shoulder": lambda: 2.0 * SHOULDER - start_point + draw(st.floats(0.0, 0.02)) * u,
         "zero": lambda: np.zeros(3),
-        "bad": lambda: np.array([1.2, draw(st.sampled_from([math.nan, math.inf])), 0.2]),
     }[kind]()
-    method = draw(st.sampled_from(["fixed", "pinv", "local", "fixed", "pinv", "local", "global", "", "report",
-                                   "bogus"]))
-    duration = draw(_numbers(st.floats(0.3, 3.0)))
-    time_step = draw(_numbers(st.floats(0.05, 0.5)))
-    if method == "report" and math.isfinite(time_step) and time_step >= 0.0:
-        time_step = draw(st.floats(0.5, 1.5))  # few Hooke–Jeeves steps
+    method = draw(st.sampled_from(["fixed", "pinv", "local", "fixed", "pinv", "local", "global", "", "report"]))
+    duration = draw(st.floats(0.3, 3.0))
+    time_step = draw(st.floats(0.5, 1.5) if method == "report" else st.floats(0.05, 0.5))  # report: few steps
     if method in ("", "global"):
         cost = draw(st.sampled_from(["force", "moment"]))  # combined global: three optimisations per request
     else:
-        cost = draw(st.sampled_from(["force", "moment", "combined", "", "torque"]))
-    return dict(start_positions=start, goal=tuple(float(x) for x in goal), duration=duration,
-                max_acceleration=draw(_numbers(st.floats(0.5, 50.0))), time_step=time_step, cost=cost,
-                method=method)
+        cost = draw(st.sampled_from(["force", "moment", "combined", ""]))
+    distance = np.linalg.norm((np.array(PARAMS["goal"]) if kind == "zero" else goal) - start_point)
+    need = 4.0 * np.pi * distance / (2.2018 * duration**2)
+    max_acceleration = draw(st.one_of(st.floats(0.5, 50.0), st.floats(0.5, 20.0).map(lambda x: x * need + 1e-6)))
+    fields = dict(start_positions=start, goal=tuple(float(x) for x in goal), duration=duration,
+                  max_acceleration=max_acceleration, time_step=time_step, cost=cost, method=method)
+    zero = draw(st.sampled_from([None] * 9 + ["duration", "max_acceleration", "time_step"]))
+    if zero:
+        fields[zero] = 0.0
+    flaw = draw(st.sampled_from([None] * 12 + ["duration", "max_acceleration", "time_step", "goal", "start",
+                                               "count", "cost", "method"]))
+    if flaw in ("duration", "max_acceleration", "time_step"):
+        fields[flaw] = draw(BAD_NUMBERS)
+    elif flaw == "goal":
+        fields["goal"] = (fields["goal"][0], draw(BAD_NUMBERS), fields["goal"][2])
+    elif flaw == "start":
+        fields["start_positions"] = [0.0, draw(BAD_NUMBERS), -1.1, 2.16]
+    elif flaw == "count":
+        fields["start_positions"] = Q0.tolist()[:draw(st.sampled_from([1, 3]))]
+    elif flaw == "cost":
+        fields["cost"] = "torque"
+    elif flaw == "method":
+        fields["method"] = "bogus"
+    return fields
 
 
 def malformed(fields) -> bool:
@@ -122,7 +139,7 @@ def check_success(response, fields):
         assert response.executable, response.message
 
 
-@settings(derandomize=True, database=None, deadline=None, max_examples=60, print_blob=True,
+@settings(derandomize=True, database=None, deadline=None, max_examples=120, print_blob=True,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(fields=requests())
 def test_every_request_is_answered_and_every_answer_holds(planner, fields):
@@ -130,6 +147,7 @@ def test_every_request_is_answered_and_every_answer_holds(planner, fields):
 
     response = planner.call(**fields)
     codes = PlanPointToPoint.Response
+    event(f"{fields['method'] or 'default'}: {'success' if response.success else response.error_code}")
     assert response.error_code != codes.INTERNAL_ERROR, response.message
     if malformed(fields):
         assert response.error_code == codes.INVALID_REQUEST, (response.error_code, response.message)

@@ -9,7 +9,10 @@ last joint's stroke) from p_m. By the triangle inequality
     |E − p₁| ≤ Σᵢ₌₂ᵐ |placement_i.t| + |tool.t| + Σ_prismatic max(|lower|, |upper|),
 
 for every configuration within the position limits. The bound is exact for
-an arm that can stretch out straight (the report's arm: l₂ + l₃ = 2 m).
+an arm that can stretch out straight (the report's arm: l₂ + l₃ = 2 m). A
+prismatic joint without limits makes the sum infinite; the bound is then
+MAX_REACH, far beyond any manipulator and well below where the kinematics'
+squares would overflow.
 """
 
 from __future__ import annotations
@@ -22,12 +25,16 @@ from .chain import PRISMATIC, SerialChain
 from .vectors import norm
 
 
+MAX_REACH = 1e6
+"""[m]: no reach bound is larger (a goal 1000 km away is out of reach for any arm)."""
+
+
 @dataclass(frozen=True)
 class ReachBound:
     """Every reachable end-effector point lies within ``radius`` [m] of ``centre`` (base frame)."""
 
     centre: np.ndarray  # p₁, the first joint's point [m]
-    radius: float  # [m]; inf for an unbounded prismatic stroke
+    radius: float  # [m], at most MAX_REACH
 
     def excess(self, point) -> float:
         """How far ``point`` lies outside the ball [m]; ≤ 0 inside."""
@@ -41,4 +48,4 @@ def reach_bound(chain: SerialChain) -> ReachBound:
     lengths.append(float(np.linalg.norm(chain.tool_transform[:3, 3])))
     strokes = [max(abs(link.limits.lower), abs(link.limits.upper))
                for link in chain.links if link.joint_type == PRISMATIC]
-    return ReachBound(first[:3, 3].copy(), float(sum(lengths) + sum(strokes)))
+    return ReachBound(first[:3, 3].copy(), min(float(sum(lengths) + sum(strokes)), MAX_REACH))
