@@ -89,7 +89,6 @@ def test_summary_agrees_with_the_arrays(any_plan):
     assert s.peak_moment == pytest.approx(n.max(), rel=1e-12)
     assert s.rms_force == pytest.approx(np.sqrt(trapezoid(t, f**2) / duration), rel=1e-12)
     assert s.rms_moment == pytest.approx(np.sqrt(trapezoid(t, n**2) / duration), rel=1e-12)
-    assert s.rms_force <= s.peak_force and s.rms_moment <= s.peak_moment
     assert s.cost_integrals["force"] == pytest.approx(trapezoid(t, f**2), rel=1e-12)
     assert s.cost_integrals["moment"] == pytest.approx(trapezoid(t, n**2), rel=1e-12)
     assert s.cost_integral == pytest.approx(cost_of(any_plan, any_plan.weights), rel=1e-12)
@@ -102,8 +101,16 @@ def test_summary_agrees_with_the_arrays(any_plan):
     assert s.total_impulse_moment == pytest.approx(sum(jm), rel=1e-12, abs=0)
     assert s.max_impulse_force == pytest.approx(max(jf, default=0.0), rel=1e-12, abs=0)
     assert s.max_impulse_moment == pytest.approx(max(jm, default=0.0), rel=1e-12, abs=0)
-    assert s.planning_time > 0.0
     assert set(s.as_dict()) >= {"peak_force", "rms_force", "cost_integrals", "impulse_count", "planning_time"}
+
+
+def test_planning_time_is_the_method_s_wall_time():
+    import time
+
+    started = time.perf_counter()
+    plan = planner.plan(report_problem(), "fixed", "force")
+    wall = time.perf_counter() - started
+    assert 0.3 * wall <= plan.summary.planning_time <= wall
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -321,7 +328,7 @@ def test_report_impulses_exceed_the_smooth_reaction_impulse():
     plan = report_plan("report", "force")
     smooth = trapezoid(plan.time, np.linalg.norm(plan.base_force, axis=1))
     assert plan.summary.total_impulse_force > smooth
-    assert 4.0 < plan.summary.max_impulse_force < 16.0  # the issue: "up to about 8–11 N·s"
+    assert plan.summary.max_impulse_force == pytest.approx(8.4, abs=0.05)  # the README's table (issue: "8–11 N·s")
 
 
 # --- the fast per-step solver ---------------------------------------------------------------

@@ -151,13 +151,15 @@ def test_service_and_topics_are_relative_names(rig, planner):
 
 def test_empty_request_uses_the_parameters_and_equals_the_core(planner, params):
     """All fields zero / empty: the file's defaults (method, cost, start, goal, T, a, dt)."""
+    sent = time.perf_counter()
     response = planner.call()
+    elapsed = time.perf_counter() - sent
     assert response.success, response.message
     plan, baseline = core_plan(params)
     assert_response_matches_plan(response, plan, baseline)
     assert response.error_code == 1
     assert f"method {params['method']}, cost {params['cost']}, start from parameter" in response.message
-    assert response.planning_time > 0.0
+    assert 0.0 < response.planning_time < elapsed  # the main plan's time, inside the call's
 
 
 @pytest.mark.parametrize('method, cost, fields', [
@@ -386,9 +388,21 @@ BAD_REQUESTS = [
     ('unknown_cost', dict(cost='torque'), 'INVALID_REQUEST', ['torque', 'force, moment, combined']),
     ('unknown_method', dict(method='bogus'), 'INVALID_REQUEST', ['bogus']),
     ('goal_out_of_reach', dict(goal=(5.0, 0.0, 0.0), max_acceleration=100.0, method='fixed'), 'GOAL_UNREACHABLE',
-     ['end effector', ' m ']),
-    ('goal_out_of_reach_default_method', dict(goal=(5.0, 0.0, 0.0), max_acceleration=100.0), 'GOAL_UNREACHABLE',
-     ['inverse kinematics']),
+     ['goal (5, 0, 0) m is out of reach', '4.5 m from the first joint', '2.5 m beyond', 'reach of 2 m']),
+    # issue 8: answered INFEASIBLE_TIMING before; the reach check comes first
+    ('goal_out_of_reach_default_acceleration', dict(goal=(5.0, 0.0, 0.0)), 'GOAL_UNREACHABLE',
+     ['2.5 m beyond']),
+    ('line_leaves_the_workspace', dict(goal=(1.62, 0.98, 0.5), max_acceleration=10.0, method='fixed'),
+     'GOAL_UNREACHABLE', ['inverse kinematics']),
+    # precedence: each of these fails two checks and reports the earlier
+    ('nan_duration_and_start_outside_limits', dict(duration=NAN, start_positions=[0.0, 0.37183426, -1.10714872, 2e9]),
+     'INVALID_REQUEST', ['duration']),
+    ('start_outside_limits_and_goal_out_of_reach', dict(start_positions=[0.0, 0.37183426, -1.10714872, 2e9],
+                                                        goal=(5.0, 0.0, 0.0)), 'INVALID_START_STATE', ['joint_4']),
+    ('goal_out_of_reach_and_acceleration_too_low', dict(goal=(5.0, 0.0, 0.0), max_acceleration=0.01),
+     'GOAL_UNREACHABLE', ['out of reach']),
+    ('acceleration_too_low_and_singular_line', dict(goal='shoulder', max_acceleration=0.05, method='fixed'),
+     'INFEASIBLE_TIMING', ['smallest feasible']),
     ('max_acceleration_too_low', dict(max_acceleration=0.1), 'INFEASIBLE_TIMING',
      ['0.1 m/s^2', '1.08628 m', '2 s', '1.54991']),
     ('duration_too_short', dict(duration=0.5), 'INFEASIBLE_TIMING', ['0.5 s', 'smallest feasible']),
@@ -415,6 +429,37 @@ def test_bad_request_is_answered_with_its_error(planner, params, srv, fields, co
         assert all(m in response.message for m in core_planner.METHODS), response.message
     assert response.executable is False
     assert len(response.trajectory.points) == 0 and len(response.base_wrench) == 0
+
+
+@pytest.mark.parametrize('method', ['global', 'local', 'report', 'fixed', 'pinv'])
+def test_goal_at_the_report_start_point_is_planned_by_every_method(planner, params, method):
+    """Issue 8: goal (1.5, 0.5, 0.5) answered INTERNAL_ERROR (SVD did not converge). FK(start) is 5.9e-9 m
+    from it: a real motion of 6 nm, planned, at rest at both ends, the trajectory equal to the core's."""
+    fields = dict(goal=(1.5, 0.5, 0.5), method=method, time_step=1.0 if method == 'report' else 0.0)
+    response = planner.call(**fields)
+    assert response.success, response.message
+    assert response.executable == (method != 'report'), response.message
+    plan, baseline = core_plan(params, goal=fields['goal'], method=method, time_step=fields['time_step'] or None)
+    assert_response_matches_plan(response, plan, baseline)
+    assert response.peak_force < 1e-6
+    assert 'bounded' in response.message
+
+
+@pytest.mark.parametrize('method', ['global', 'local', 'report', 'fixed', 'pinv'])
+def test_goal_at_the_start_is_the_at_rest_plan_for_every_method(planner, params, method):
+    from base_reaction_planner.core import config
+    from base_reaction_planner.core.model.kinematics import forward_kinematics
+
+    start = forward_kinematics(config.build_chain(params), np.array(params['start_positions']))
+    response = planner.call(goal=tuple(start), method=method)
+    assert response.success and response.executable, response.message
+    assert 'zero-length motion' in response.message
+    points = response.trajectory.points
+    assert len(points) == 201
+    for p in points:
+        assert list(p.positions) == params['start_positions']
+        assert not any(p.velocities) and not any(p.accelerations)
+    assert response.peak_force == 0.0 and response.peak_moment == 0.0 and response.cost_integral == 0.0
 
 
 def test_joint_limit_violation_is_answered_with_its_error(planner, params, srv):

@@ -287,3 +287,53 @@ def test_fill_response(srv, plan, params):
     res = conv.fill_response(srv.Response(), resolved, dataclasses.replace(plan, velocities=moving), plan, 0.1)
     assert res.success and not res.executable
     assert 'NOT EXECUTABLE: the last point is not at rest: velocity of joint_2 is 0.001' in res.message
+
+
+# ------------------------------------------------- defaults that differ (issue 8)
+
+
+def test_empty_request_takes_each_default_from_its_own_parameter(params):
+    """duration, max_acceleration and time_step default to 2, 2 and 0.1: give them values that differ."""
+    distinct = dict(params, duration=3.25, max_acceleration=1.75, time_step=0.125, cost='moment', method='pinv')
+    resolved = conv.resolve_request(make_request(), distinct)
+    p = resolved.problem
+    assert (p.duration, p.max_acceleration, p.settings.time_step) == (3.25, 1.75, 0.125)
+    assert (resolved.method, resolved.cost) == ('pinv', 'moment')
+    one = conv.resolve_request(make_request(duration=2.5), distinct).problem
+    assert (one.duration, one.max_acceleration, one.settings.time_step) == (2.5, 1.75, 0.125)
+    one = conv.resolve_request(make_request(max_acceleration=4.5), distinct).problem
+    assert (one.duration, one.max_acceleration, one.settings.time_step) == (3.25, 4.5, 0.125)
+    one = conv.resolve_request(make_request(time_step=0.2), distinct).problem
+    assert (one.duration, one.max_acceleration, one.settings.time_step) == (3.25, 1.75, 0.2)
+
+
+def test_fill_response_takes_the_baseline_figures_from_the_baseline(srv, problem, params):
+    plan = planner.plan(problem, 'pinv', 'force')
+    baseline = planner.plan(problem, 'fixed', 'force')
+    assert plan.summary.peak_force != baseline.summary.peak_force
+    resolved = conv.resolve_request(make_request(method='pinv', cost='force'), params)
+    res = conv.fill_response(srv.Response(), resolved, plan, baseline, 0.5)
+    assert (res.peak_force, res.peak_moment, res.cost_integral) == (
+        plan.summary.peak_force, plan.summary.peak_moment, plan.summary.cost_integral)
+    assert (res.baseline_peak_force, res.baseline_peak_moment, res.baseline_cost_integral) == (
+        baseline.summary.peak_force, baseline.summary.peak_moment, baseline.summary.cost_integral)
+    assert f'baseline (fixed): peak |F0| {baseline.summary.peak_force:.6g} N' in res.message
+    assert f'peak |F0| {plan.summary.peak_force:.6g} N' in res.message
+
+
+def test_time_from_start_on_a_grid_that_does_not_end_at_a_round_number(problem):
+    odd = dataclasses.replace(problem, duration=2.3456789, max_acceleration=2.0)
+    plan = planner.plan(odd, 'fixed', 'force')
+    traj = conv.joint_trajectory(plan, odd.start_positions)
+    ns = times_ns(traj)
+    assert ns[-1] == 2_345_678_900 and ns[-2] == 2_340_000_000
+    assert np.all(np.diff(ns[:-1]) == 10_000_000)
+    assert len(traj.points) == 236
+    stamps = stamps_ns(conv.base_wrenches(plan))
+    np.testing.assert_array_equal(stamps, ns)
+
+
+def test_joint_states_with_a_nan_position_is_an_invalid_start_state(params):
+    state = _joint_state(['joint_1', 'joint_2', 'joint_3', 'joint_4'], [0.1, math.nan, 0.3, 0.4])
+    with pytest.raises(errors.InvalidStartState, match='non-finite'):
+        conv.resolve_request(make_request(), params, state)
