@@ -6,7 +6,8 @@
 #   make test    lint, then pytest
 #   make lint    ruff
 #   make run     start the planner node with config/nasa_4dof.yaml
-#   make demo    tools/demo.py          make bench   benchmarks/run.py + service_call.py
+#   make demo    tools/demo.py          make bench   benchmarks/run.py, service_call.py, service_load.py
+#   make mutate  mutation testing of core/ (mutmut; slow, not in CI)
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
 
@@ -45,7 +46,7 @@ STAMP_REQS := $(VENV)/.stamp-requirements
 STAMP_IFACES := $(VENV)/.stamp-interfaces
 STAMP_PKG := $(VENV)/.stamp-package
 
-.PHONY: venv test lint pytest run demo bench lock clean ros-env
+.PHONY: venv test lint pytest run demo bench mutate lock clean ros-env
 
 venv: $(STAMP_PKG)
 
@@ -106,6 +107,17 @@ demo: $(STAMP_PKG)
 bench: $(STAMP_PKG)
 	$(VPY) benchmarks/run.py
 	$(VPY) benchmarks/service_call.py
+	$(VPY) benchmarks/service_load.py
+
+# Mutation testing of the core (mutmut, in place with backups; by hand, not in CI: hours for all of core/).
+# MUTATE_PATHS narrows it, e.g. make mutate MUTATE_PATHS=base_reaction_planner/core/planner.py
+MUTATE_PATHS ?= base_reaction_planner/core/
+MUTATE_TESTS ?= test/test_core_*.py
+mutate: $(STAMP_PKG)
+	rm -f .mutmut-cache
+	$(VENV)/bin/mutmut run --paths-to-mutate $(MUTATE_PATHS) --tests-dir test \
+	  --runner "$(abspath $(VPY)) -m pytest -x -q -p no:cacheprovider $(MUTATE_TESTS)" || true
+	$(VENV)/bin/mutmut results
 
 # What every recipe here sees (test/test_network_env.py checks it).
 ros-env:
@@ -117,5 +129,5 @@ lock:
 	$(PYTHON) tools/lock_requirements.py
 
 clean:
-	rm -rf $(VENV) $(BUILD) install log out .pytest_cache .ruff_cache *.egg-info
+	rm -rf $(VENV) $(BUILD) install log out .pytest_cache .ruff_cache .hypothesis .mutmut-cache *.egg-info
 	find . -name __pycache__ -type d -not -path './.git/*' -prune -exec rm -rf {} +
