@@ -172,15 +172,53 @@ def test_goal_out_of_reach_is_a_planning_error(tmp_path, capsys):
     code, out, err = run_cli(capsys, "--method", "fixed", "--cost", "force", "--out", tmp_path, *FAR_GOAL)
     assert code == 1
     line = assert_one_line_error(err)
-    assert "goal_unreachable" in line or "singular_path" in line, line
+    assert "planning failed (goal_unreachable): goal (5, 0, 0) m is out of reach" in line, line
+    assert "2.5 m beyond" in line
     assert out == ""
 
 
 def test_goal_out_of_reach_for_several_methods_is_still_one_line(tmp_path, capsys):
-    code, _, err = run_cli(capsys, "--method", "fixed,local", "--cost", "force", "--out", tmp_path, *FAR_GOAL)
+    """Issue 8: with the default acceleration this was INFEASIBLE_TIMING; the reach check comes first."""
+    code, _, err = run_cli(capsys, "--method", "fixed,local", "--cost", "force", "--out", tmp_path,
+                           "--goal", "5", "0", "0")
     assert code == 1
     line = assert_one_line_error(err)
-    assert "fixed" in line and "local" in line
+    assert "goal_unreachable" in line and "infeasible_timing" not in line, line
+
+
+def test_a_line_that_leaves_the_workspace_is_goal_unreachable_for_the_method(tmp_path, capsys):
+    """Inside the outer reach bound, but ``fixed`` (q₁ held) cannot follow the line to its end."""
+    code, _, err = run_cli(capsys, "--method", "fixed", "--cost", "force", "--out", tmp_path,
+                           "--goal", "1.62", "0.98", "0.5", "--max-acceleration", "10")
+    assert code == 1
+    line = assert_one_line_error(err)
+    assert "(goal_unreachable)" in line and "inverse kinematics" in line, line
+
+
+def test_goal_at_the_report_start_point_plans_without_a_warning(tmp_path, capsys):
+    """Issue 8: a numpy divide-by-zero warning and 'error: SVD did not converge'."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code, out, err = run_cli(capsys, "--method", "fixed,local,pinv", "--cost", "force", "--no-plots",
+                                 "--out", tmp_path, "--goal", "1.5", "0.5", "0.5")
+    assert code == 0, err
+    assert err == ""
+    assert [row[:2] for row in table_rows(out)] == [["fixed", "force"], ["local", "force"], ["pinv", "force"]]
+
+
+def test_goal_at_the_start_is_the_at_rest_plan(tmp_path, capsys):
+    from base_reaction_planner.core.model import kinematics, reference_arm
+
+    start = kinematics.forward_kinematics(reference_arm.nasa_4dof(), reference_arm.START_POSITIONS)
+    code, out, err = run_cli(capsys, "--method", "global", "--cost", "combined", "--no-plots", "--out", tmp_path,
+                             "--goal", *[repr(float(x)) for x in start])
+    assert code == 0, err
+    row = table_rows(out)[0]
+    assert row[:3] == ["global", "combined", "0"], row
+    data = json.loads((tmp_path / "global_combined.json").read_text())
+    assert any("zero-length motion" in note for note in data["notes"]), data.get("notes")
 
 
 def test_wrong_count_of_start_positions(tmp_path, capsys):
