@@ -183,9 +183,9 @@ def test_inverse_dynamics_matches_pinocchio(name, gname):
         for field in ("base_force", "base_moment", "joint_efforts"):
             one, many = getattr(single, field)[0], getattr(ours, field)[k]
             np.testing.assert_allclose(one, many, rtol=0, atol=1e-12, err_msg=field)
-        fb, nb = ne.base_wrench(chain, qs[k], qds[k], qdds[k])
-        np.testing.assert_allclose(fb[0], single.base_force[0], rtol=0, atol=0)
-        np.testing.assert_allclose(nb[0], single.base_moment[0], rtol=0, atol=0)
+        fb, nb = ne.base_wrench(chain, qs[k], qds[k], qdds[k])  # the planners' entry: against Pinocchio too
+        _rel_close(fb[0], force, 1e-9, "base_wrench force")
+        _rel_close(nb[0], moment, 1e-9, "base_wrench moment")
 
 
 @pytest.mark.parametrize("name", sorted(CHAINS))

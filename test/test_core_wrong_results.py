@@ -160,6 +160,32 @@ def test_hooke_jeeves_halves_its_step_when_nothing_improves():
     assert result.x[0] == 0.0 and result.evaluations == 1 + 2 * 7
 
 
+def test_hooke_jeeves_explores_a_step_equal_to_the_tolerance():
+    """The search goes on while step ≥ tolerance: 0.1/8 is exactly the fourth step (powers of two are exact)."""
+    seen = []
+    hooke_jeeves(lambda x: seen.append(float(x[0])) or float(x[0] ** 2), [0.0], initial_step=0.1,
+                 tolerance=0.1 / 8)
+    assert sorted({abs(x) for x in seen if x != 0.0}, reverse=True) == [0.1, 0.05, 0.025, 0.0125]
+
+
+def test_hooke_jeeves_pattern_moves_double_the_last_move():
+    """f = (x − 10)² from 0, step 1. By the method's definition: explore to 1; pattern point 1 + (1 − 0) = 2, explore
+    to 3; pattern 3 + (3 − 1) = 5, explore to 6; 6 + 3 = 9, explore to 10; 10 + 4 = 14 explores to 13, no better
+    than 10: the pattern stops, the step shrinks and nothing improves any more. The improving points:"""
+    improved, best = [], [np.inf]
+
+    def f(x):
+        value = float((x[0] - 10.0) ** 2)
+        if value < best[0]:
+            best[0] = value
+            improved.append(float(x[0]))
+        return value
+
+    result = hooke_jeeves(f, [0.0], initial_step=1.0, tolerance=0.5)
+    assert improved == [0.0, 1.0, 2.0, 3.0, 5.0, 6.0, 9.0, 10.0]  # the start, then the improvements
+    assert result.x[0] == 10.0 and result.value == 0.0
+
+
 # --- J q̈ + J̇ q̇ = v̇ at every sample ----------------------------------------------------------------
 
 

@@ -20,18 +20,17 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from plan_oracle import Motion, Oracle
-from ros_helpers import RosRig, trajectory_arrays, wrench_arrays
+from ros_helpers import PARAMS_FILE, RosRig, trajectory_arrays, wrench_arrays
 
 from base_reaction_planner.core import config
 from base_reaction_planner.core.model.kinematics import forward_kinematics
-
-from ros_helpers import PARAMS_FILE
 
 PARAMS = config.read_params_file(PARAMS_FILE)
 CHAIN = config.build_chain(PARAMS)
@@ -44,8 +43,11 @@ STEP_OF_MESSAGE = re.compile(r"largest step ([0-9.eE+-]+) rad/s\^2")
 
 @pytest.fixture(scope="module")
 def planner():
-    with RosRig() as rig:
-        yield rig.start_planner({"wrench_publish_mode": "burst"})
+    """The node in this process, numpy's warnings errors in it: one would be an INTERNAL_ERROR answer."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        with RosRig() as rig:
+            yield rig.start_planner({"wrench_publish_mode": "burst"})
 
 
 def _unit(draw):
