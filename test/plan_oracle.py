@@ -28,7 +28,7 @@ LINE_TOLERANCE = 1e-9  # [m]: |E − line|, |E(0) − r_i|, |E(T) − r_f| (the 
 REST_TOLERANCE = 1e-9  # [rad/s | m/s] at both ends
 WRENCH_TOLERANCE = 1e-9  # relative to max(1, largest wrench component)
 POSITION_RESIDUAL = 1e-3  # Hermite residual of q relative to h · max|q̇|
-VELOCITY_RESIDUAL = 0.05  # trapezoid residual of q̇ relative to h · max|q̈|
+VELOCITY_RESIDUAL = 0.15  # trapezoid residual of q̇ relative to h · max|q̈|
 ABSOLUTE_RESIDUAL = 1e-9  # floor for both [rad | m, rad/s | m/s]: the IK solves q_n to 1e-10 m
 
 

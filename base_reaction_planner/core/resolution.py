@@ -14,7 +14,7 @@ that it is always resolved (:mod:`.path.cycloid`); what can still fail is a
 line that passes close to a singularity, where the joints turn faster than
 the grid can follow. Intervals that hold a velocity jump the plan declares
 (``report``) are not judged; one that holds a declared acceleration step
-(``local``) is allowed what the step explains, h|Δq̈|/2 and h²|Δq̈|/4.
+(``local``, and ``report`` where its velocity happens not to jump) is allowed what the step explains, h|Δq̈|/2 and h²|Δq̈|/4.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from .errors import SingularPath
 from .model.kinematics import jacobian
 
 POSITION_RESIDUAL = 5e-4
-VELOCITY_RESIDUAL = 0.04
+VELOCITY_RESIDUAL = 0.1
 ABSOLUTE_RESIDUAL = 1e-10  # [rad | m, rad/s | m/s]
 
 

@@ -306,7 +306,9 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
             f"not executable: the redundant joint velocity jumps at {len(jumps)} instants (step boundaries, "
             "the start, and the stop at T); each jump is an impulse on the base listed in `jumps`"
         )
-        steps_q = ()
+        jump_times = [j.time for j in jumps]
+        steps_q = tuple(s for s in acceleration_steps(problem, path, resolver, segments, knot_q)
+                        if min(abs(s.time - t_j) for t_j in jump_times) > 1e-9)  # where q̇ happens not to jump
     else:
         notes.append(f"velocity-continuous; braking phase from t = {brake_start:.4g} s brings the arm to rest at T")
         steps_q = acceleration_steps(problem, path, resolver, segments, knot_q)
