@@ -217,3 +217,30 @@ def test_bad_distance_is_a_value_error(distance):
 def test_unknown_root_is_a_value_error():
     with pytest.raises(ValueError):
         CycloidProfile.solve(T, D, A_MAX, "middle")
+
+
+# --- found by make mutate (issue 8): every test above had T = 2 s, where T² = 2T -------------------
+
+
+@pytest.mark.parametrize("duration", [0.7, 3.0])
+def test_minimum_acceleration_and_the_roots_for_another_duration(duration):
+    need = _minimum_acceleration(D, duration)
+    with pytest.raises(ValueError):
+        CycloidProfile.solve(duration, D, need * (1 - 1e-6))
+    for root in ("upper", "lower"):
+        p = CycloidProfile.solve(duration, D, 1.5 * need, root)
+        assert 2.0 * np.pi * p.a == pytest.approx(duration, rel=1e-12)  # (7)
+        assert np.pi * p.a * p.b * (2.0 + p.c) == pytest.approx(D, rel=1e-12)  # (8)
+        assert p.b / (p.a * np.sqrt(1.0 - p.c**2)) == pytest.approx(1.5 * need, rel=1e-12)  # (6a)
+
+
+def test_knot_times_are_even_in_p(profile):
+    p = np.arange(5) * np.pi / 2
+    np.testing.assert_allclose(profile.knot_times(4), profile.a * (p - profile.c * np.sin(p)), rtol=0, atol=1e-15)
+    assert profile.knot_times(4)[2] == pytest.approx(T / 2, abs=1e-15)  # t(π) = aπ = T/2, whatever c
+    assert profile.knot_times(4)[1] != pytest.approx(T / 4, abs=1e-3)  # not even in t (c ≠ 0)
+
+
+def test_zero_distance_profile_covers_zero_metres():
+    p = CycloidProfile.solve(T, 0.0, A_MAX)
+    assert p.distance == 0.0 and p.b == 0.0 and not p.capped

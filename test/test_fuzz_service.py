@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 import re
-import warnings
 
 import numpy as np
 import pytest
@@ -43,11 +42,9 @@ STEP_OF_MESSAGE = re.compile(r"largest step ([0-9.eE+-]+) rad/s\^2")
 
 @pytest.fixture(scope="module")
 def planner():
-    """The node in this process, numpy's warnings errors in it: one would be an INTERNAL_ERROR answer."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", RuntimeWarning)
-        with RosRig() as rig:
-            yield rig.start_planner({"wrench_publish_mode": "burst"})
+    """The node in this process (test_fuzz_core.py plans with warnings as errors, on the same code)."""
+    with RosRig() as rig:
+        yield rig.start_planner({"wrench_publish_mode": "burst"})
 
 
 def _unit(draw):
