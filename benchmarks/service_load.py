@@ -36,7 +36,7 @@ REQUESTS, CLIENTS, WARMUP = 200, 4, 20
 REPORT_AT_MOST = 3
 NAN = float("nan")
 SHOULDER = (0.5, 0.0, 0.0)
-START_POINT = (1.5, 0.5, 0.5 + 5.9e-9)  # FK of the default start, to the nm
+START_POINT = (1.5000000001541625, 0.49999999836775894, 0.500000005713545)  # FK of the default start
 
 
 @dataclass(frozen=True)
@@ -70,13 +70,15 @@ KINDS = (
 
 
 def schedule(count: int = REQUESTS, seed: int = 8) -> list[Kind]:
-    """``count`` kinds in a fixed random order, ``report`` at most REPORT_AT_MOST times, every kind present."""
+    """``count`` kinds in a fixed random order: one of each first (within the warm-up, so the memory after it
+    has seen every code path), then random ones; ``report`` at most REPORT_AT_MOST times."""
     rng = random.Random(seed)
+    first = list(KINDS)
+    rng.shuffle(first)
     others = [k for k in KINDS if k.name != "report"]
-    out = list(others) + [KINDS[6]] * REPORT_AT_MOST
-    out += [rng.choice(others) for _ in range(count - len(out))]
-    rng.shuffle(out)
-    return out
+    rest = [KINDS[6]] * (REPORT_AT_MOST - 1) + [rng.choice(others) for _ in range(count - len(first) - 2)]
+    rng.shuffle(rest)
+    return first + rest
 
 
 def make_request(fields: dict):

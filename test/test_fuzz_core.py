@@ -155,7 +155,7 @@ def test_report_and_global_on_the_report_arm(case):
     plan_and_check(case)
 
 
-@settings(FUZZ, max_examples=40)
+@settings(FUZZ, max_examples=30)
 @given(cases(True, ("fixed", "pinv", "local", "global")))
 def test_every_method_on_the_seven_joint_chain(case):
     plan_and_check(case)

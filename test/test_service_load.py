@@ -55,6 +55,7 @@ def test_every_request_is_answered_correctly(result):
         assert response.error_code == getattr(PlanPointToPoint.Response, kind.expect), (kind.name, response.message)
         if kind.expect == "SUCCESS":
             assert_response_matches_plan(response, *expected[kind.name])
+            assert ("zero-length motion" in response.message) == (kind.name == "at_rest"), response.message
         else:
             assert response.message and not response.trajectory.points
 
