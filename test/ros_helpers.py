@@ -46,6 +46,21 @@ def call(client, request, timeout: float = TIMEOUT):
     return future.result()
 
 
+def call_fresh(client, request, attempts: int = 3, timeout: float = TIMEOUT / 3):
+    """``call`` to a server in a process that has just started: the request is sent again when no answer came.
+
+    Fast DDS may announce a new process's service before that process has
+    matched the client's reply reader; a reply sent then is lost (the server
+    saw the request). Planning requests are idempotent, so resending is safe.
+    """
+    for attempt in range(attempts):
+        try:
+            return call(client, request, timeout)
+        except AssertionError:
+            if attempt == attempts - 1:
+                raise
+
+
 def unique_namespace(prefix: str = 'brp') -> str:
     return f'/{prefix}_{os.getpid()}_{next(_counter)}'
 

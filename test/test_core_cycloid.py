@@ -1,6 +1,6 @@
 """The end-effector timing law of §5: the cycloid, its two roots, and the errors it raises.
 
-Spec facts used (issue 2, the report, errata.md): T = 2πa (7), D = πab(2 + c) (8),
+Spec facts used (issue 2, the report, docs/equations.md): T = 2πa (7), D = πab(2 + c) (8),
 |v̇|max = b / (a√(1 − c²)) (6a), t = a(p − c sin p) (4), v = b(1 − cos p) (3),
 v̇ = b sin p / (a(1 − c cos p)) (6), the acceleration peak at p = arccos c; for the
 §8.1 example a = 0.3183, b = 0.3891, c = 0.7914 (report's root, to 4 decimals), the
@@ -26,7 +26,7 @@ from base_reaction_planner.core.problem import PlanningProblem
 T = REPORT_DURATION
 A_MAX = REPORT_MAX_ACCELERATION
 START_POINT = kin.forward_kinematics(ref.nasa_4dof(), REPORT_START)
-D = float(np.linalg.norm(REPORT_GOAL - START_POINT))  # |r_f − r_i| ≈ 1.0863 m (reference-arm.md)
+D = float(np.linalg.norm(REPORT_GOAL - START_POINT))  # |r_f − r_i| ≈ 1.0863 m (docs/reference-arm.md)
 
 
 def _h_star() -> float:
@@ -217,3 +217,30 @@ def test_bad_distance_is_a_value_error(distance):
 def test_unknown_root_is_a_value_error():
     with pytest.raises(ValueError):
         CycloidProfile.solve(T, D, A_MAX, "middle")
+
+
+# --- found by make mutate (issue 8): every test above had T = 2 s, where T² = 2T -------------------
+
+
+@pytest.mark.parametrize("duration", [0.7, 3.0])
+def test_minimum_acceleration_and_the_roots_for_another_duration(duration):
+    need = _minimum_acceleration(D, duration)
+    with pytest.raises(ValueError):
+        CycloidProfile.solve(duration, D, need * (1 - 1e-6))
+    for root in ("upper", "lower"):
+        p = CycloidProfile.solve(duration, D, 1.5 * need, root)
+        assert 2.0 * np.pi * p.a == pytest.approx(duration, rel=1e-12)  # (7)
+        assert np.pi * p.a * p.b * (2.0 + p.c) == pytest.approx(D, rel=1e-12)  # (8)
+        assert p.b / (p.a * np.sqrt(1.0 - p.c**2)) == pytest.approx(1.5 * need, rel=1e-12)  # (6a)
+
+
+def test_knot_times_are_even_in_p(profile):
+    p = np.arange(5) * np.pi / 2
+    np.testing.assert_allclose(profile.knot_times(4), profile.a * (p - profile.c * np.sin(p)), rtol=0, atol=1e-15)
+    assert profile.knot_times(4)[2] == pytest.approx(T / 2, abs=1e-15)  # t(π) = aπ = T/2, whatever c
+    assert profile.knot_times(4)[1] != pytest.approx(T / 4, abs=1e-3)  # not even in t (c ≠ 0)
+
+
+def test_zero_distance_profile_covers_zero_metres():
+    p = CycloidProfile.solve(T, 0.0, A_MAX)
+    assert p.distance == 0.0 and p.b == 0.0 and not p.capped

@@ -6,12 +6,15 @@ from dataclasses import replace
 
 import numpy as np
 
+from .methods.at_rest import plan_at_rest
 from .methods.baselines import plan_fixed, plan_pinv
 from .cost import COST_CASES, MOMENT, CostWeights, case_weights
-from .errors import InvalidRequest, JointLimitViolation
+from .errors import GoalUnreachable, InvalidRequest, JointLimitViolation
 from .methods.integral.planner import plan_global
+from .model.workspace import reach_bound
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
+from .resolution import check_resolved
 from .methods.stepwise import plan_stepwise
 from .timing.planning import check_base_wrench, needs_timing, plan_timed
 
@@ -27,7 +30,50 @@ COST_FREE_TIMINGS = ("cycloid", "time_optimal")
 DEFAULT_METHOD = "global"
 
 
+def validate(problem: PlanningProblem) -> None:
+    """Check a problem before any method runs, in the service's error precedence.
+
+    A request fails on the first of these that it fails; each later one may
+    assume the earlier ones passed:
+
+    1. ``InvalidRequest``: a malformed field (shape, NaN, inf, a time ≤ 0, an
+       unknown method or cost) — :class:`PlanningProblem` construction, and
+       :func:`plan` for the names;
+    2. ``InvalidStartState``: the start outside the joint limits —
+       :class:`PlanningProblem` construction;
+    3. ``GoalUnreachable``: the goal outside the chain's outer reach
+       (:func:`.model.workspace.reach_bound`) — here;
+    4. ``InfeasibleTiming``: no timing law meets T and the acceleration bound
+       — here for the cycloid (``problem.path()`` builds it); an optimised
+       law (``timing`` other than ``cycloid``) checks its own feasibility
+       first thing when it is solved (:mod:`.timing.laws`);
+    5. ``SingularPath``, and ``GoalUnreachable`` for IK failing along the
+       line (it leaves the workspace between its ends) — while a method runs;
+       ``SingularPath`` also for a plan its output grid does not resolve
+       (:func:`.resolution.check_resolved`);
+    6. ``JointLimitViolation`` — the method, then :func:`check_limits`.
+    """
+    check_reach(problem)
+    if not needs_timing(problem):
+        problem.path()
+
+
+def check_reach(problem: PlanningProblem) -> None:
+    """Step 3 of :func:`validate`: ``GoalUnreachable`` if the goal lies beyond the chain's outer reach."""
+    bound = reach_bound(problem.chain)
+    excess = bound.excess(problem.goal)
+    if excess > 0.0:
+        where, centre = (", ".join(f"{v:.4g}" for v in x) for x in (problem.goal, bound.centre))
+        raise GoalUnreachable(
+            f"goal ({where}) m is out of reach: it is {excess + bound.radius:.4g} m from the first joint at ({centre}) m, "
+            f"{excess:.4g} m beyond the arm's outer reach of {bound.radius:.4g} m (link lengths, tool offset and "
+            "prismatic strokes added up)"
+        )
+
+
 def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights, combined: CostWeights | None) -> Plan:
+    if problem.is_zero_motion:
+        return plan_at_rest(problem, method, cost, weights, combined)
     if method in METHODS and needs_timing(problem):
         return plan_timed(problem, method, cost, weights, combined)
     if method == "global":
@@ -118,15 +164,18 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = "co
         raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
     if cost not in COST_CASES:
         raise InvalidRequest(f"unknown cost {cost!r}; known costs: {', '.join(COST_CASES)}")
+    validate(problem)
     if weights is None and cost == "combined":
         return plan_cases(problem, method, ("combined",))["combined"]
     if weights is None:
         weights = case_weights(cost)
-    return check_limits(check_base_wrench(_run(problem, method, cost, weights, None)))
+    return check_limits(check_resolved(check_base_wrench(_run(problem, method, cost, weights, None))))
 
 
 def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
     """Plans for several cost cases of one method, each summary carrying ∫B dt of all three cases."""
+    if method not in METHODS:
+        raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
     for case in cases:
         if case not in COST_CASES:
             raise InvalidRequest(f"unknown cost {case!r}; known costs: {', '.join(COST_CASES)}")
@@ -138,7 +187,8 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
         if cost_free(problem, method):
             out["combined"] = out["force"].with_cost("combined", combined)
         else:
-            plan_c = check_limits(check_base_wrench(_run(problem, method, "combined", combined, combined)))
+            plan_c = check_limits(check_resolved(check_base_wrench(_run(problem, method, "combined", combined,
+                                                                        combined))))
             spent = plan_c.summary.planning_time + force.summary.planning_time + moment.summary.planning_time
             out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent))
     return {case: out[case] for case in cases}

@@ -81,6 +81,22 @@ class PhasePlaneLaw:
         beta = self.speeds_squared[1] if k == 0 else self.speeds_squared[-2]
         return 2.0 * beta**1.5 / (9.0 * ds * ds)
 
+    def acceleration_events(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times [s], |Δs̈| [m/s²]): where s̈ steps (the inner nodes) or ramps (the jerk-limited end segments).
+
+        A ramp counts as a change of its full size at its middle and at its
+        far end: a sampled plan need not resolve either (:mod:`...resolution`).
+        """
+        u = self.accelerations
+        times, sizes = [self.starts[1:-1]], [np.abs(np.diff(u))]
+        if self.jerk_ends:
+            last = self.nodes.size - 2
+            for seg in (0, last):
+                lo, hi = self.starts[seg], self.starts[seg + 1]
+                times.append(np.array([0.5 * (lo + hi), hi if seg == 0 else lo]))
+                sizes.append(np.full(2, abs(u[seg])))
+        return np.concatenate(times), np.concatenate(sizes)
+
     # ------------------------------------------------------------------ TimingLaw
 
     def evaluate(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

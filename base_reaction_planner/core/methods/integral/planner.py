@@ -172,9 +172,28 @@ def _solve(nlp: IntegralProblem, starts: list[np.ndarray], exact: bool) -> SQPRe
     return best[1]
 
 
-def _on_grid(problem: PlanningProblem, nlp: IntegralProblem, x: np.ndarray):
-    """(t, q, q̇, q̈) of the spline Θ = x on the output grid."""
+def output_times(problem: PlanningProblem, breaks: np.ndarray) -> np.ndarray:
+    """The output grid, plus the breakpoints and midpoints of spline intervals shorter than its spacing.
+
+    Where refinement made the spline finer than the grid (near limit switches,
+    where an acceleration turns from one bound to the other within a few
+    milliseconds), the trajectory carries those extra points, so that its
+    samples resolve the motion (:mod:`...resolution`).
+    """
     t = problem.sample_times()
+    spacing = float(np.min(np.diff(t))) if t.size > 1 else problem.duration
+    short = np.flatnonzero(np.diff(breaks) < spacing)
+    extra = np.concatenate([breaks[short], breaks[short + 1], 0.5 * (breaks[short] + breaks[short + 1])])
+    if extra.size == 0:
+        return t
+    extra = extra[(extra > 0.0) & (extra < t[-1])]
+    near = np.min(np.abs(extra[:, None] - t[None, :]), axis=1) < 1e-6  # within a microsecond of a sample
+    return np.unique(np.concatenate([t, extra[~near]]))
+
+
+def _on_grid(problem: PlanningProblem, nlp: IntegralProblem, x: np.ndarray):
+    """(t, q, q̇, q̈) of the spline Θ = x on the output grid (:func:`output_times`)."""
+    t = output_times(problem, nlp.basis.breaks)
     basis = SplineBasis.build(t, nlp.basis.breaks, problem.settings.global_zero_end_acceleration)
     q_nodes = nlp.node_values(x)
     sensitivity = PathSensitivity(problem, t, _interpolate(t, nlp.sens.t, q_nodes))
