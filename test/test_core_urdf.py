@@ -71,8 +71,8 @@ def our_chain(name, gravity=(0.0, 0.0, 0.0)):
 class PinocchioArm:
     """Pinocchio's model of the same URDF text, every non-chain joint locked at zero."""
 
-    def __init__(self, name, chain):
-        xml, root, tip, base, tool = CASES[name]
+    def __init__(self, name, chain, case=None):
+        xml, root, tip, base, tool = case or CASES[name]  # case: (URDF text, root, tip, base, tool) of another arm
         full = pin.buildModelFromXML(xml)
         keep = set(chain.joint_names)
         lock = [full.getJointId(n) for n in full.names[1:] if n not in keep]

@@ -23,6 +23,7 @@ from .model.transforms import translation, xyz_rpy_transform
 from .model.urdf import URDFError, chain_from_urdf
 from .planner import DEFAULT_METHOD, METHODS
 from .problem import STEP_SOLVERS, HookeJeevesOptions, PlannerSettings
+from .task import POSITION, TASKS
 
 NODE_NAME = "base_reaction_planner"
 DH_BASE_FRAME = "base_link"
@@ -71,12 +72,18 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("robot.position_upper", [1e9] * 4, "float[]", "upper joint position limits [rad or m]"),
     ParameterSpec("robot.velocity_limits", [1e9] * 4, "float[]", "joint speed limits [rad/s or m/s], > 0"),
     ParameterSpec("robot.gravity", [0.0, 0.0, 0.0], "float[]", "gravity in the base frame [m/s^2]; zero in orbit"),
-    ParameterSpec("robot.redundant_joints", ["joint_1"], "str[]", "the redundant joints q_r (m - 3 of them)"),
+    ParameterSpec("robot.redundant_joints", ["joint_1"], "str[]", "the redundant joints q_r (m - 3 of them; task pose: "
+                  "m - 6, or the first m - 6 of the m - 3)"),
     ParameterSpec("start_positions", [0.0, 0.37183426, -1.10714872, 2.1639961], "float[]",
                   "start configuration used when a request and joint_states give none [rad or m]"),
     ParameterSpec("goal", [1.2, -0.5, 0.2], "float[]", "default end-effector goal in the base frame [m] (CLI)"),
     ParameterSpec("duration", 2.0, "float", "default motion time T [s]", low=1e-3, high=1e4),
     ParameterSpec("max_acceleration", 2.0, "float", "default bound on the end-effector acceleration [m/s^2]", low=1e-9, high=1e6),
+    ParameterSpec("task", POSITION, "str", "default task: position (the tool point follows the line) or pose (the "
+                  "tool's orientation too: held, or turned to goal_orientation; arms of 6 joints or more)",
+                  choices=TASKS),
+    ParameterSpec("max_angular_acceleration", 1.0, "float", "default bound on the tool's angular acceleration "
+                  "|omega_dot| for task pose [rad/s^2]", low=1e-9, high=1e6),
     ParameterSpec("time_step", 0.1, "float", "default optimisation step of the per-step methods [s]", low=1e-4, high=1e3),
     ParameterSpec("cost", "combined", "str", "default cost case", choices=COST_CASES),
     ParameterSpec("method", DEFAULT_METHOD, "str", "default planning method", choices=METHODS),

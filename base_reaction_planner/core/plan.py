@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .cost import CostWeights, combined_weights
-from .model.kinematics import forward_kinematics
+from .model.kinematics import chain_frames
 from .model.newton_euler import inverse_dynamics, momentum
 from .problem import PlanningProblem
 
@@ -58,6 +58,7 @@ class PlanSummary:
     end_speed: float  # max |q̇_i| of the last sample (for `report`: before its final stop, itself a jump)
     planning_time: float  # wall time [s]; for `combined` via plan_cases, with the force and moment plans it needs
     evaluations: int  # base-wrench evaluations spent planning
+    max_orientation_error: float = 0.0  # pose task: max angle between the target and the tool's orientation [rad]
 
     def as_dict(self) -> dict:
         return {k: (dict(v) if isinstance(v, dict) else v) for k, v in self.__dict__.items()}
@@ -147,8 +148,10 @@ def assemble(
     """Evaluate the base reaction at the samples and summarise; ``started`` = time.perf_counter() at start."""
     dyn = inverse_dynamics(problem.chain, q, qd, qdd)
     force, moment = dyn.base_force, dyn.base_moment
-    target = problem.path().evaluate(t)[0]
-    ee = forward_kinematics(problem.chain, q)
+    targets = problem.path().evaluate(t)[0]
+    target = targets[:, :3]
+    frames = chain_frames(problem.chain, q)
+    ee = frames.ee_position
     fmag, nmag = np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1)
     duration = float(t[-1] - t[0])
     integrals = {
@@ -177,6 +180,7 @@ def assemble(
         end_speed=float(np.max(np.abs(qd[-1]))),
         planning_time=time.perf_counter() - started,
         evaluations=int(evaluations),
+        max_orientation_error=float(np.max(problem.task_space().orientation_error(targets, frames))),
     )
     return Plan(
         problem=problem,

@@ -13,7 +13,7 @@ from .methods.integral.planner import plan_global
 from .plan import Plan, combined_from
 from .problem import PlanningProblem
 from .methods.stepwise import plan_stepwise
-from .timing.planning import check_base_wrench, needs_timing, plan_timed
+from .timing.planning import check_base_wrench, check_timing, needs_timing, plan_timed
 
 METHODS = ("global", "local", "report", "fixed", "pinv")
 """Planning methods; see the README for what each does."""
@@ -28,6 +28,8 @@ DEFAULT_METHOD = "global"
 
 
 def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights, combined: CostWeights | None) -> Plan:
+    if method in METHODS and method != "fixed" and not problem.split().redundant:
+        return _unique(problem, method, cost, weights, combined)
     if method in METHODS and needs_timing(problem):
         return plan_timed(problem, method, cost, weights, combined)
     if method == "global":
@@ -41,9 +43,22 @@ def _run(problem: PlanningProblem, method: str, cost: str, weights: CostWeights,
     raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
 
 
+def _unique(problem: PlanningProblem, method: str, cost: str, weights: CostWeights,
+            combined: CostWeights | None) -> Plan:
+    """No redundant joint is left (a pose task on six joints): the motion along the path is unique, every
+    method's plan is the ``fixed`` one."""
+    if needs_timing(problem):
+        check_timing(method, problem.settings.timing)
+    plan = _run(problem, "fixed", cost, weights, combined)
+    note = (f"no redundant joint is left for the {problem.task} task on {problem.chain.dof} joints: the motion is "
+            f"unique and method {method!r} returns it")
+    return replace(plan, method=method, notes=plan.notes + (note,))
+
+
 def cost_free(problem: PlanningProblem, method: str) -> bool:
     """Whether the method's motion under the problem's timing ignores the cost case."""
-    return method in COST_FREE_METHODS and problem.settings.timing in COST_FREE_TIMINGS
+    unique = not problem.split().redundant
+    return (method in COST_FREE_METHODS or unique) and problem.settings.timing in COST_FREE_TIMINGS
 
 
 UNITS = {"position": ("rad", "m"), "velocity": ("rad/s", "m/s"), "acceleration": ("rad/s^2", "m/s^2"),

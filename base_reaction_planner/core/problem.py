@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .model.chain import SerialChain
-from .path.cycloid import ROOTS, CycloidProfile
-from .errors import InvalidRequest, InvalidStartState
-from .model.kinematics import forward_kinematics
+from .path.cycloid import ROOTS, CycloidProfile, minimum_acceleration
+from .errors import InfeasibleTiming, InvalidRequest, InvalidStartState
+from .model.kinematics import end_effector_pose, forward_kinematics
+from .model.rotations import QUATERNION_TOLERANCE, quaternion_matrix, quaternion_norm_error
 from .path.line import StraightLinePath
+from .path.pose import PosePath
 from .path.timing import TIMING_LAWS, TimingLaw
 from .redundancy import JointSplit, Resolver
+from .task import DIMENSIONS, POSE, POSITION, TASKS, TaskSpace
+
+POSE_MIN_JOINTS = 6
+"""A pose task needs at least this many joints (J_n is 6 × 6)."""
 
 
 STEP_SOLVERS = ("newton", "hooke_jeeves")
@@ -79,8 +85,23 @@ class PlannerSettings:
 
 
 @dataclass(frozen=True)
+class PathParameter:
+    """The scalar s that the speed law drives along the path, from 0 to ``length``."""
+
+    length: float  # L: the tool point's distance D [m], or the turn angle θ [rad] of a turn in place
+    max_acceleration: float  # the bound on |s̈| [m/s² | rad/s²]
+    unit: str  # "m" or "rad"
+    bound: str  # which parameter sets the bound, for messages
+
+
+@dataclass(frozen=True)
 class PlanningProblem:
-    """Move the end effector in a straight line from FK(start) to ``goal``, rest to rest."""
+    """Move the end effector in a straight line from FK(start) to ``goal``, rest to rest.
+
+    With ``task`` ``"pose"`` the tool frame also turns, about one fixed axis,
+    from its start orientation to ``goal_orientation`` (None: it holds the
+    start orientation), under the same normalised speed law (:mod:`.path.pose`).
+    """
 
     chain: SerialChain
     start_positions: np.ndarray  # q₀ [rad | m], at rest
@@ -90,8 +111,12 @@ class PlanningProblem:
     redundant_joints: tuple[str, ...] = ("joint_1",)
     settings: PlannerSettings = field(default_factory=PlannerSettings)
     timing_law: TimingLaw | None = None  # s(t) along the line; None: the report's cycloid from the settings
+    task: str = POSITION  # what the end effector follows: "position" (its point) or "pose" (point and orientation)
+    goal_orientation: np.ndarray | None = None  # pose: the tool frame's (x, y, z, w) in the base frame; None: hold
+    max_angular_acceleration: float = 2.0  # pose: bound on the tool's |ω̇| [rad/s²]
 
     def __post_init__(self) -> None:
+        self._check_task()
         q0 = np.asarray(self.start_positions, dtype=float)
         if q0.shape != (self.chain.dof,):
             raise InvalidStartState(
@@ -119,29 +144,137 @@ class PlanningProblem:
                 raise InvalidRequest(f"{name} must be a finite number > 0, got {value}")
             object.__setattr__(self, name, value)
 
+    def _check_task(self) -> None:
+        """The task fields, as :class:`InvalidRequest` (a malformed request, first in the error precedence)."""
+        if self.task not in TASKS:
+            raise InvalidRequest(f"unknown task {self.task!r}; known tasks: {', '.join(TASKS)}")
+        alpha = float(self.max_angular_acceleration)
+        if not np.isfinite(alpha) or alpha <= 0.0:
+            raise InvalidRequest(f"max_angular_acceleration must be a finite number > 0 rad/s^2, got {alpha}")
+        object.__setattr__(self, "max_angular_acceleration", alpha)
+        if self.task == POSITION:
+            if self.goal_orientation is not None:
+                raise InvalidRequest("goal_orientation is given but the task is 'position' (the tool point only); "
+                                     "ask for task 'pose' to turn the tool")
+            return
+        m = self.chain.dof
+        if m < POSE_MIN_JOINTS:
+            raise InvalidRequest(
+                f"task 'pose' needs an arm of at least {POSE_MIN_JOINTS} joints to set the tool's position and "
+                f"orientation; this arm has {m} ({', '.join(self.chain.joint_names)}): use task 'position'")
+        if self.goal_orientation is not None:
+            quat = np.asarray(self.goal_orientation, dtype=float)
+            if quat.shape != (4,) or not np.all(np.isfinite(quat)):
+                raise InvalidRequest(f"goal_orientation must be 4 finite numbers (x, y, z, w), got "
+                                     f"{np.ravel(quat).tolist()}")
+            if not np.any(quat):
+                quat = None  # all zeros: hold the start orientation
+            elif quaternion_norm_error(quat) > QUATERNION_TOLERANCE:
+                raise InvalidRequest(
+                    f"goal_orientation (x, y, z, w) = {quat.tolist()} is not a unit quaternion: its norm is "
+                    f"{np.linalg.norm(quat):.6g}, more than {QUATERNION_TOLERANCE:g} from 1 (all zeros: hold the "
+                    "start orientation)")
+            else:
+                quat = quat / np.linalg.norm(quat)
+            object.__setattr__(self, "goal_orientation", quat)
+        self.split()  # the redundant joints left for the pose (m − 6), before anything is planned
+
     @property
     def start_point(self) -> np.ndarray:
         """r_i = g(q₀) [m]."""
         return forward_kinematics(self.chain, self.start_positions)
 
-    def path(self) -> StraightLinePath:
-        """The straight line of §5 under ``timing_law``, by default the cycloid (eqs. 3–8)."""
-        start = self.start_point
-        distance = float(np.linalg.norm(self.goal - start))
+    @property
+    def start_rotation(self) -> np.ndarray:
+        """R_i (3, 3): the tool frame's orientation at q₀, base frame."""
+        return end_effector_pose(self.chain, self.start_positions)[:3, :3]
+
+    @property
+    def goal_rotation(self) -> np.ndarray:
+        """R_f (3, 3): ``goal_orientation``, or R_i when it is None (the orientation is held)."""
+        if self.goal_orientation is None:
+            return self.start_rotation
+        return quaternion_matrix(self.goal_orientation)
+
+    def task_space(self) -> TaskSpace:
+        return TaskSpace.of(self.task, self.chain)
+
+    def path_geometry(self) -> StraightLinePath | PosePath:
+        """The path without a timing law: :meth:`at` (targets and d/ds at path parameters s) only."""
+        if self.task == POSE:
+            return PosePath(self.start_point, self.goal, self.start_rotation, self.goal_rotation, None)
+        return StraightLinePath(self.start_point, self.goal, None)
+
+    def path_parameter(self) -> PathParameter:
+        """What the speed law drives: L and the bound on |s̈|.
+
+        The position task: s is the arc length, |s̈| ≤ ``max_acceleration``.
+        A pose task: σ = s/L is shared by the point and the turn, so |v̇| =
+        D|σ̈| ≤ ``max_acceleration`` and |ω̇| = θ|σ̈| ≤ ``max_angular_acceleration``
+        (each where it moves) give |s̈| ≤ L min(A/D, α/θ); for a turn in place
+        (D = 0) s is the angle, L = θ, |s̈| ≤ α.
+        """
+        geometry = self.path_geometry()
+        distance = float(np.linalg.norm(self.goal - geometry.start))
+        linear = PathParameter(distance, self.max_acceleration, "m", f"max_acceleration {self.max_acceleration:g} m/s^2")
+        if self.task == POSITION:
+            return linear
+        angle, alpha = geometry.angle, self.max_angular_acceleration
+        angular = f"max_angular_acceleration {alpha:g} rad/s^2"
+        if angle == 0.0:
+            return linear
+        if distance == 0.0:
+            return PathParameter(angle, alpha, "rad", angular)
+        if self.max_acceleration <= alpha * distance / angle:
+            return linear
+        return PathParameter(distance, alpha * distance / angle, "m",
+                             f"{angular} (turning {angle:.6g} rad along {distance:.6g} m)")
+
+    def path(self) -> StraightLinePath | PosePath:
+        """The straight line of §5 under ``timing_law``, by default the cycloid (eqs. 3–8); for a pose task
+        with the tool's turn (:mod:`.path.pose`)."""
+        param = self.path_parameter()
         law = self.timing_law
         if law is None:
-            law = CycloidProfile.solve(self.duration, distance, self.max_acceleration, self.settings.cycloid_root)
-        elif abs(law.distance - distance) > 1e-12 * max(1.0, distance) or law.duration != self.duration:
-            raise InvalidRequest(f"timing law covers {law.distance:g} m in {law.duration:g} s, the problem "
-                                 f"{distance:g} m in {self.duration:g} s")
-        return StraightLinePath(start, self.goal, law)
+            self._check_turn_timing()
+            law = CycloidProfile.solve(self.duration, param.length, param.max_acceleration,
+                                       self.settings.cycloid_root)
+        elif abs(law.distance - param.length) > 1e-12 * max(1.0, param.length) or law.duration != self.duration:
+            raise InvalidRequest(f"timing law covers {law.distance:g} {param.unit} in {law.duration:g} s, the "
+                                 f"problem {param.length:g} {param.unit} in {self.duration:g} s")
+        return replace(self.path_geometry(), timing=law)
+
+    def _check_turn_timing(self) -> None:
+        """:class:`InfeasibleTiming` when no cycloid turns the tool by θ in T within ``max_angular_acceleration``."""
+        if self.task != POSE:
+            return
+        angle = self.path_geometry().angle
+        need = minimum_acceleration(angle, self.duration)
+        if angle > 0.0 and self.max_angular_acceleration * (1.0 + 1e-12) < need:
+            raise InfeasibleTiming(
+                f"max_angular_acceleration {self.max_angular_acceleration:g} rad/s^2 is too low to turn the tool "
+                f"{angle:g} rad in {self.duration:g} s with a cycloid: the smallest feasible "
+                f"max_angular_acceleration is {need:.6g} rad/s^2")
 
     def split(self) -> JointSplit:
-        return JointSplit.from_names(self.chain, self.redundant_joints)
+        """q_r and q_n: ``redundant_joints`` lists m − n joints; a pose task also takes the first m − 6 of the
+        position task's m − 3."""
+        names = tuple(self.redundant_joints)
+        if self.task == POSE:
+            m = self.chain.dof
+            if len(names) == m - 3:
+                names = names[:m - 6]
+            elif len(names) != m - 6:
+                raise InvalidRequest(
+                    f"task 'pose' on a {m}-joint arm leaves {m - 6} redundant joint(s): robot.redundant_joints must "
+                    f"name {m - 6}, or the position task's {m - 3} of which the pose task takes the first {m - 6}; "
+                    f"got {list(names)}")
+        return JointSplit.from_names(self.chain, names, DIMENSIONS[self.task])
 
     def resolver(self) -> Resolver:
         s = self.settings
-        return Resolver(self.chain, self.split(), tolerance=s.ik_tolerance, max_condition=s.max_condition)
+        return Resolver(self.chain, self.split(), tolerance=s.ik_tolerance, max_condition=s.max_condition,
+                        task=self.task_space())
 
     def sample_times(self) -> np.ndarray:
         """Output grid 0, δ, 2δ, …, T (δ = sample_period; the last interval may be shorter)."""

@@ -6,6 +6,10 @@ Eqs. (18)–(20) in their corrected form (errata):
   until it is below ``tolerance`` (the exact IK that keeps E on the line);
 * (19) q̇_n = J_n⁻¹ (v − J_r q̇_r);
 * (20) q̈_n = J_n⁻¹ (v̇ − J̇ q̇ − J_r q̈_r), with J̇ q̇ = J̇_n q̇_n + J̇_r q̇_r.
+
+For n task rows (:mod:`.task`: the tool point, n = 3, or its pose, n = 6;
+then r is the pose, v the twist [linear; angular] and Δr the pose error) J_n
+is n × n and there are m − n redundant joints.
 """
 
 from __future__ import annotations
@@ -16,10 +20,13 @@ import numpy as np
 
 from .model.chain import SerialChain
 from .errors import GoalUnreachable, InvalidRequest, PlanningError, SingularPath
-from .model.kinematics import ChainFrames, ChainMotion, chain_frames, chain_motion, chain_rates, jacobian_of_motion
+from .model.kinematics import ChainFrames, ChainMotion, chain_frames, chain_motion, chain_rates
+from .task import POSITION, TaskSpace
 
 TASK_DIM = 3
-"""n: the task is the end-effector position."""
+"""n of the report's task, the end-effector position."""
+
+TASK_WORDS = {3: "3-D position task", 6: "6-D pose task"}
 
 
 def matvec_batch(mats: np.ndarray, vecs: np.ndarray) -> np.ndarray:
@@ -35,8 +42,11 @@ class JointSplit:
     nonredundant: tuple[int, ...]
 
     @classmethod
-    def from_names(cls, chain: SerialChain, redundant_names) -> "JointSplit":
-        """Split by joint names; needs exactly m − 3 redundant joints."""
+    def from_names(cls, chain: SerialChain, redundant_names, task_dim: int = TASK_DIM) -> "JointSplit":
+        """Split by joint names; needs exactly m − n redundant joints (n = ``task_dim``).
+
+        The position task needs at least one; a pose task may have none (the motion is then unique).
+        """
         names = chain.joint_names
         redundant_names = list(redundant_names)
         unknown = [n for n in redundant_names if n not in names]
@@ -44,12 +54,13 @@ class JointSplit:
             raise InvalidRequest(f"unknown redundant joint(s) {unknown}; the chain's joints are {names}")
         if len(set(redundant_names)) != len(redundant_names):
             raise InvalidRequest(f"redundant joints listed twice: {redundant_names}")
-        want = chain.dof - TASK_DIM
-        if want < 1:
-            raise InvalidRequest(f"a chain of {chain.dof} joints has no redundancy for a 3-D position task")
+        want = chain.dof - task_dim
+        words = TASK_WORDS.get(task_dim, f"{task_dim}-D task")
+        if want < (1 if task_dim == TASK_DIM else 0):
+            raise InvalidRequest(f"a chain of {chain.dof} joints has no redundancy for a {words}")
         if len(redundant_names) != want:
             raise InvalidRequest(
-                f"a {chain.dof}-joint chain needs {want} redundant joint(s) for a 3-D task, got {redundant_names}"
+                f"a {chain.dof}-joint chain needs {want} redundant joint(s) for a {words}, got {redundant_names}"
             )
         red = tuple(sorted(names.index(n) for n in redundant_names))
         non = tuple(i for i in range(chain.dof) if i not in red)
@@ -62,13 +73,30 @@ TRACK_COARSE_POINTS = 24
 
 @dataclass(frozen=True)
 class Resolver:
-    """Completes joint motion from the redundant joints' motion along a path."""
+    """Completes joint motion from the redundant joints' motion along a path.
+
+    ``task`` (default: the tool point) fixes n and the layout of targets, v and v̇ (:mod:`.task`).
+    """
 
     chain: SerialChain
     split: JointSplit
-    tolerance: float = 1e-10  # |r − g(q)| target [m]
+    tolerance: float = 1e-10  # |r − g(q)| target [m]; for a pose also the orientation error [rad]
     max_condition: float = 1e8  # bound on cond(J_n)
     max_iterations: int = 30
+    task: TaskSpace | None = None
+
+    def __post_init__(self) -> None:
+        if self.task is None:
+            object.__setattr__(self, "task", TaskSpace.of(POSITION, self.chain))
+
+    @property
+    def dim(self) -> int:
+        """n, the task's rows."""
+        return self.task.dim
+
+    def jacobian(self, frames: ChainFrames) -> np.ndarray:
+        """The task's J (N, n, m) at the frames."""
+        return self.task.jacobian(self.chain, frames)
 
     def _check_condition(self, jn: np.ndarray, t: np.ndarray, q: np.ndarray) -> None:
         cond = np.linalg.cond(jn)
@@ -76,23 +104,24 @@ class Resolver:
         if np.any(bad):
             k = int(np.argmax(bad))
             raise SingularPath(
-                f"J_n is singular along the path at t = {t[k]:.4g} s (condition number {cond[k]:.3g} > "
+                f"J_n ({self.dim}x{self.dim}, {TASK_WORDS[self.dim]}) is singular along the path at t = {t[k]:.4g} s "
+                f"(condition number {cond[k]:.3g} > "
                 f"{self.max_condition:.3g}) at q = {np.array2string(q[k], precision=5)}"
             )
 
     def solve(self, t, targets, qr, qn_guess) -> tuple[np.ndarray, ChainFrames, np.ndarray]:
         """(q, its frames, J at q): batch Newton on eq. (18), then the singularity check at the solution."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
+        targets = self.task.targets(targets)
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         q = np.empty((targets.shape[0], self.chain.dof))
-        q[:, red] = np.asarray(qr, dtype=float).reshape(-1, len(red))
+        q[:, red] = np.asarray(qr, dtype=float).reshape(targets.shape[0], len(red))
         q[:, non] = np.asarray(qn_guess, dtype=float).reshape(-1, len(non))
         for _ in range(self.max_iterations + 1):
             frames = chain_frames(self.chain, q)
-            residual = targets - frames.ee_position
-            err = np.linalg.norm(residual, axis=1)
-            jac = jacobian_of_motion(self.chain, frames)
+            residual = self.task.error(targets, frames)
+            err = self.task.error_norm(residual)
+            jac = self.jacobian(frames)
             if np.all(err <= self.tolerance):
                 self._check_condition(jac[:, :, non], t, q)
                 return q, frames, jac
@@ -104,9 +133,10 @@ class Resolver:
         self._check_condition(jac[:, :, non], t, q)
         k = int(np.argmax(err))
         raise GoalUnreachable(
-            f"no joint configuration puts the end effector at {np.array2string(targets[k], precision=4)} m "
-            f"(t = {t[k]:.4g} s): inverse kinematics left {err[k]:.3g} m after {self.max_iterations} iterations; "
-            "the goal is out of reach or the straight line runs (too close to) outside the workspace"
+            f"no joint configuration puts {self.task.describe(targets[k])} "
+            f"(t = {t[k]:.4g} s): inverse kinematics left {err[k]:.3g} {'m' if self.dim == 3 else 'm or rad'} after "
+            f"{self.max_iterations} iterations; the goal is out of reach or the straight line runs (too close to) "
+            "outside the workspace"
         )
 
     def solve_positions(self, t, targets, qr, qn_guess) -> np.ndarray:
@@ -134,8 +164,8 @@ class Resolver:
         speeds of eq. (19) allow) or fails, every sample is continued in turn.
         """
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
-        qr = np.asarray(qr, dtype=float).reshape(targets.shape[0], -1)
+        targets = self.task.targets(targets)
+        qr = np.asarray(qr, dtype=float).reshape(targets.shape[0], len(self.split.redundant))
         n = t.size
         stride = max(1, n // TRACK_COARSE_POINTS)
         if stride == 1:
@@ -155,7 +185,7 @@ class Resolver:
     def _continuous(self, q: np.ndarray, jac: np.ndarray, targets: np.ndarray) -> bool:
         """No jump between samples: each step of q_n within 3× what the rates of eq. (19) at its ends explain."""
         red, non = list(self.split.redundant), list(self.split.nonredundant)
-        dr = np.diff(targets, axis=0)
+        dr = self.task.difference(targets)
         dqr = np.diff(q[:, red], axis=0)
         steps = []
         for k in (slice(None, -1), slice(1, None)):  # the first-order step from either end
@@ -168,17 +198,17 @@ class Resolver:
         """q sample by sample from ``q_start``: each sample's Newton starts from the previous solution
         plus the first-order step of eq. (22), which keeps the IK branch of q_start."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        targets = np.asarray(targets, dtype=float).reshape(-1, TASK_DIM)
-        qr = np.asarray(qr, dtype=float).reshape(targets.shape[0], -1)
+        targets = self.task.targets(targets)
+        qr = np.asarray(qr, dtype=float).reshape(targets.shape[0], len(self.split.redundant))
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         out = np.empty((targets.shape[0], self.chain.dof))
         prev = np.asarray(q_start, dtype=float).copy()
         frames = chain_frames(self.chain, prev)
-        jac = jacobian_of_motion(self.chain, frames)[0]
+        jac = self.jacobian(frames)[0]
         for k in range(targets.shape[0]):
             jn = jac[:, non]
             dqr = qr[k] - prev[red]
-            dr = targets[k] - frames.ee_position[0]
+            dr = self.task.error(targets[k], frames)[0]
             try:
                 guess = prev[non] + np.linalg.solve(jn, dr - jac[:, red] @ dqr)
             except np.linalg.LinAlgError:
@@ -191,10 +221,10 @@ class Resolver:
 
     def _velocities(self, jac: np.ndarray, v, qdr) -> np.ndarray:
         red, non = list(self.split.redundant), list(self.split.nonredundant)
-        qdr = np.asarray(qdr).reshape(jac.shape[0], -1)
+        qdr = np.asarray(qdr).reshape(jac.shape[0], len(red))
         qd = np.empty((jac.shape[0], self.chain.dof), dtype=np.result_type(jac, qdr))
         qd[:, red] = qdr
-        rhs = np.asarray(v, dtype=float).reshape(-1, TASK_DIM) - matvec_batch(jac[:, :, red], qdr)
+        rhs = np.asarray(v, dtype=float).reshape(-1, self.dim) - matvec_batch(jac[:, :, red], qdr)
         qd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
         return qd
 
@@ -203,31 +233,31 @@ class Resolver:
         """(q̇, q̈, the chain's motion) at given frames and J: eq. (19), then eq. (20) with J̇ q̇ from the recursion."""
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         qd = self._velocities(jac, v, qdr)
-        bias = chain_rates(self.chain, frames, qd).ee_acceleration  # J̇ q̇
-        qddr = np.asarray(qddr).reshape(jac.shape[0], -1)
+        bias = self.task.bias(chain_rates(self.chain, frames, qd))  # J̇ q̇
+        qddr = np.asarray(qddr).reshape(jac.shape[0], len(red))
         qdd = np.empty(qd.shape, dtype=np.result_type(qd, qddr))
         qdd[:, red] = qddr
-        rhs = np.asarray(vdot, dtype=float).reshape(-1, TASK_DIM) - bias - matvec_batch(jac[:, :, red], qddr)
+        rhs = np.asarray(vdot, dtype=float).reshape(-1, self.dim) - bias - matvec_batch(jac[:, :, red], qddr)
         qdd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
         return qd, qdd, chain_rates(self.chain, frames, qd, qdd)
 
     def velocities(self, q, v, qdr) -> np.ndarray:
         """q̇ (N, m) from eq. (19): q̇_n = J_n⁻¹ (v − J_r q̇_r)."""
         q = np.atleast_2d(q)
-        return self._velocities(jacobian_of_motion(self.chain, chain_frames(self.chain, q)), v, qdr)
+        return self._velocities(self.jacobian(chain_frames(self.chain, q)), v, qdr)
 
     def accelerations(self, q, qd, vdot, qddr) -> np.ndarray:
         """q̈ (N, m) from eq. (20) (corrected): q̈_n = J_n⁻¹ (v̇ − J̇ q̇ − J_r q̈_r)."""
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         q, qd = np.atleast_2d(q), np.atleast_2d(qd)
         mo = chain_motion(self.chain, q, qd)
-        jac = jacobian_of_motion(self.chain, mo)
-        qddr = np.asarray(qddr).reshape(q.shape[0], -1)
+        jac = self.jacobian(mo)
+        qddr = np.asarray(qddr).reshape(q.shape[0], len(red))
         qdd = np.empty(np.broadcast_shapes(q.shape, qd.shape), dtype=np.result_type(q, qd, qddr))
         qdd[:, red] = qddr
         rhs = (
-            np.asarray(vdot, dtype=float).reshape(-1, TASK_DIM)
-            - mo.ee_acceleration
+            np.asarray(vdot, dtype=float).reshape(-1, self.dim)
+            - self.task.bias(mo)
             - matvec_batch(jac[:, :, red], qddr)
         )
         qdd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]

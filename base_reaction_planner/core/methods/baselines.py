@@ -13,7 +13,7 @@ import numpy as np
 
 from ..cost import CostWeights
 from ..errors import SingularPath
-from ..model.kinematics import chain_motion, jacobian_dot, jacobian_of_motion
+from ..model.kinematics import chain_frames
 from ..plan import Plan, assemble
 from ..problem import PlanningProblem
 
@@ -35,10 +35,10 @@ def plan_fixed(problem: PlanningProblem, weights: CostWeights, cost: str, combin
     return assemble(problem, "fixed", cost, weights, t, q, qd, qdd, started, 0, combined=combined)
 
 def pinv_rates(problem: PlanningProblem, q: np.ndarray, v: np.ndarray, vdot: np.ndarray | None = None):
-    """(q̇, q̈) of q̇ = J⁺ v for batches q (N, m), v (N, 3); q̈ = d/dt(J⁺v) when vdot is given."""
+    """(q̇, q̈) of q̇ = J⁺ v for batches q (N, m), v (N, n) (n: the task's rows); q̈ = d/dt(J⁺v) when vdot is given."""
     chain = problem.chain
-    mo = chain_motion(chain, q)
-    jac = jacobian_of_motion(chain, mo)
+    task = problem.task_space()
+    jac = task.jacobian(chain, chain_frames(chain, q))
     jt = np.swapaxes(jac, 1, 2)
     gram = jac @ jt
     y = np.linalg.solve(gram, v[:, :, None])
@@ -46,7 +46,7 @@ def pinv_rates(problem: PlanningProblem, q: np.ndarray, v: np.ndarray, vdot: np.
     if vdot is None:
         return qd, None
 
-    jd = jacobian_dot(chain, q, qd).reshape(jac.shape)
+    jd = task.jacobian_dot(chain, q, qd).reshape(jac.shape)
     gram_dot = jd @ jt + jac @ np.swapaxes(jd, 1, 2)
     ydot = np.linalg.solve(gram, vdot[:, :, None] - gram_dot @ y)
     qdd = (np.swapaxes(jd, 1, 2) @ y + jt @ ydot)[:, :, 0]
@@ -70,7 +70,7 @@ def plan_pinv(problem: PlanningProblem, weights: CostWeights, cost: str, combine
 
     substeps = np.arange(PINV_SUBSTEPS * 2 + 1) / (PINV_SUBSTEPS * 2)  # RK4 stage times, in units of an interval
     stage_v = path.evaluate((t[:-1, None] + np.diff(t)[:, None] * substeps[None, :]).ravel())[1]
-    stage_v = stage_v.reshape(t.size - 1, substeps.size, 3)
+    stage_v = stage_v.reshape(t.size - 1, substeps.size, v.shape[1])
 
     def rate(state: np.ndarray, velocity: np.ndarray) -> np.ndarray:
         return pinv_rates(problem, state[None], velocity[None])[0][0]

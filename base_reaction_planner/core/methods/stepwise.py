@@ -26,17 +26,18 @@ from ..cost import CostWeights
 from .hooke_jeeves import hooke_jeeves
 from ..model.newton_euler import base_wrench
 from ..path.line import StraightLinePath
+from ..path.pose import PosePath
 from .piecewise import Segment, sample_segments, shape_functions
 from ..plan import Plan, StepRecord, assemble, jump_at
 from ..problem import PlanningProblem
-from ..model.kinematics import chain_motion, jacobian_of_motion
+from ..model.kinematics import chain_motion
 from ..redundancy import Resolver
 
 
 class StepProblem:
     """B(C) at the end of one step, for a batch of candidate coefficient matrices."""
 
-    def __init__(self, problem: PlanningProblem, path: StraightLinePath, resolver: Resolver, weights: CostWeights,
+    def __init__(self, problem: PlanningProblem, path: StraightLinePath | PosePath, resolver: Resolver, weights: CostWeights,
                  t0: float, t1: float, q0: np.ndarray, degree: int):
         self.chain = problem.chain
         self.resolver = resolver
@@ -49,9 +50,9 @@ class StepProblem:
         big_f, f, fdot = shape_functions(t1 - t0, degree)
         self.big_f, self.f, self.fdot = big_f[0], f[0], fdot[0]
         mo = chain_motion(self.chain, q0)
-        jac = jacobian_of_motion(self.chain, mo)[0]
+        jac = resolver.jacobian(mo)[0]
         jn_inv = np.linalg.inv(jac[:, self.non])
-        self.dr = jn_inv @ (self.r1 - mo.ee_position[0])  # J_n⁻¹ Δr of eq. (26)
+        self.dr = jn_inv @ resolver.task.error(self.r1, mo)[0]  # J_n⁻¹ Δr of eq. (26)
         self.null = -jn_inv @ jac[:, self.red]  # −J_n⁻¹ J_r of eq. (26)
         self.evaluations = 0
         self._last = None
@@ -179,7 +180,7 @@ def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options
     return hooke_jeeves(objective, x0, options.initial_step, options.tolerance, options.max_evaluations).x
 
 
-def _sample(problem: PlanningProblem, path: StraightLinePath, resolver: Resolver, segments: list[Segment],
+def _sample(problem: PlanningProblem, path: StraightLinePath | PosePath, resolver: Resolver, segments: list[Segment],
             knot_t: np.ndarray, knot_q: np.ndarray):
     """(t, q, q̇, q̈) on the output grid from the redundant segments and the step-end knots."""
     t = problem.sample_times()

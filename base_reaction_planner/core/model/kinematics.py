@@ -1,4 +1,4 @@
-"""Forward kinematics, positional Jacobian J and its rate J̇ (eqs. (2), (10)–(12)).
+"""Forward kinematics, positional Jacobian J and its rate J̇ (eqs. (2), (10)–(12)); the angular rows J_ω.
 
 All functions accept one configuration, shape ``(m,)``, or a batch, shape
 ``(N, m)``, and return arrays with the same leading shape. Everything is in
@@ -201,3 +201,15 @@ def bias_acceleration(chain: SerialChain, q, qd) -> np.ndarray:
     """J̇ q̇: the end-effector acceleration at q̈ = 0 [m/s²], eq. (12)."""
     single = np.ndim(q) == 1
     return _squeeze(chain_motion(chain, q, qd).ee_acceleration, single)
+
+
+def angular_jacobian_of_motion(chain: SerialChain, mo: ChainFrames) -> np.ndarray:
+    """J_ω, shape (N, 3, m): the tool frame's angular velocity per joint rate, z_i (revolute) or 0 (prismatic)."""
+    jac = np.where(chain.is_revolute[None, :, None], mo.axes, 0.0)
+    return np.swapaxes(jac, 1, 2)
+
+
+def angular_jacobian_dot(chain: SerialChain, mo: ChainMotion) -> np.ndarray:
+    """J̇_ω (N, 3, m) at the motion's rates: ż_i = ω_{i−1} × z_i (revolute), 0 (prismatic)."""
+    zdot = cross(mo.omega[:, :-1], mo.axes)
+    return np.swapaxes(np.where(chain.is_revolute[None, :, None], zdot, 0.0), 1, 2)

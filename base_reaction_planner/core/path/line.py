@@ -32,6 +32,12 @@ class StraightLinePath:
         norm = np.linalg.norm(delta)
         return delta / norm if norm > 0.0 else np.zeros(3)
 
+    def at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """(r, dr/ds), each (K, 3), at arc lengths s [m]: the geometry alone, no timing law needed."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        u = self.direction
+        return self.start + s[:, None] * u, np.tile(u, (s.size, 1))
+
     def evaluate(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(r, v, v̇), each (N, 3), at times t [s] (a scalar gives N = 1)."""
         s, sd, sdd = (np.atleast_1d(x) for x in self.timing.evaluate(t))

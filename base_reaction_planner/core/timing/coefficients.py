@@ -1,7 +1,8 @@
 """The base wrench along a fixed joint path is affine in s̈ and ṡ²: W = a(s) s̈ + b(s) ṡ² + c(s).
 
 The end effector runs along the straight line r(s) = r_i + s u (eq. 9 with the
-arc length s as parameter); the redundant joints follow a given path q_r(s)
+arc length s as parameter; for a pose task the path of :mod:`..path.pose`,
+whose task coordinates are affine in s as well); the redundant joints follow a given path q_r(s)
 (:class:`HeldRedundant`: q_r = q_r(0), the ``fixed`` method's). q(s) is the
 exact IK of eq. (18); q′ = dq/ds and q″ = d²q/ds² are eqs. (19)–(20) at unit
 path speed (v = u, v̇ = 0, q̇_r = q_r′) and unit path acceleration. With
@@ -122,17 +123,13 @@ def path_coefficients(problem: PlanningProblem, s: np.ndarray, redundant: Redund
     red, non = list(resolver.split.redundant), list(resolver.split.nonredundant)
     if redundant is None:
         redundant = HeldRedundant(problem.start_positions[red])
-    start, goal = problem.start_point, problem.goal
-    distance = float(np.linalg.norm(goal - start))
-    direction = (goal - start) / distance if distance > 0.0 else np.zeros(3)
-    targets = start + s[:, None] * direction
+    targets, unit = problem.path_geometry().at(s)
     qr, dqr, ddqr = redundant.evaluate(s)
     if q_guess is None:
         coarse = np.unique(np.linspace(0, s.size - 1, min(TRACK_NODES, s.size)).round().astype(int))
         q_coarse = resolver.track(s[coarse], targets[coarse], qr[coarse], problem.start_positions)
         q_guess = np.column_stack([np.interp(s, s[coarse], q_coarse[:, j]) for j in range(q_coarse.shape[1])])
     q = resolver.solve_positions(s, targets, qr, q_guess[:, non])
-    unit = np.tile(direction, (s.size, 1))
     dq = resolver.velocities(q, unit, dqr)
     ddq = resolver.accelerations(q, dq, np.zeros_like(unit), ddqr)
     zero = np.zeros_like(q)

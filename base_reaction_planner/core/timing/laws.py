@@ -78,7 +78,7 @@ def timing_limits(problem: PlanningProblem) -> Limits:
     chain = problem.chain
     inside = 1.0 - JOINT_MARGIN
     return Limits(
-        max_acceleration=problem.max_acceleration,
+        max_acceleration=problem.path_parameter().max_acceleration,
         max_base_force=s.max_base_force if s.max_base_force > 0.0 else np.inf,
         max_base_moment=s.max_base_moment if s.max_base_moment > 0.0 else np.inf,
         joint_velocity=chain.velocity_limits * inside,
@@ -109,7 +109,8 @@ class _Setup:
 
     def __init__(self, problem: PlanningProblem, segments: int, redundant: RedundantPath | None):
         self.problem = problem
-        self.distance = float(np.linalg.norm(problem.goal - problem.start_point))
+        self.parameter = problem.path_parameter()
+        self.distance = self.parameter.length
         self.segments = segments
         self.s = grid(self.distance, segments)
         self.coef = path_coefficients(problem, self.s, redundant)
@@ -147,11 +148,12 @@ def _binding(setup: _Setup, beta: np.ndarray) -> tuple[str, bool]:
     """What limits a timing at β most: text, and whether it is a joint limit."""
     program = TimingProgram(setup.s, setup.maps, setup.bounds, "duration")
     ratio, label, owner, where = program.worst(beta)
-    named = {"path acceleration": f"max_acceleration {setup.limits.max_acceleration:g} m/s^2",
+    unit = setup.parameter.unit
+    named = {"path acceleration": setup.parameter.bound,
              "base force": f"max_base_force {setup.limits.max_base_force:g} N",
              "base moment": f"max_base_moment {setup.limits.max_base_moment:g} N m"}
     what = named.get(label, f"{label} limit of {owner}")
-    text = f"{ratio:.4g} x the {what} (at s = {where:.4g} m of {setup.distance:.4g} m)"
+    text = f"{ratio:.4g} x the {what} (at s = {where:.4g} {unit} of {setup.distance:.4g} {unit})"
     return text, label.startswith("joint")
 
 
@@ -167,13 +169,13 @@ def check_coverable(problem: PlanningProblem) -> None:
 
     Kinematic only, so it comes before the path's IK (error precedence: timing before singular path).
     """
-    d = float(np.linalg.norm(problem.goal - problem.start_point))
-    a, duration = problem.max_acceleration, problem.duration
+    param = problem.path_parameter()
+    d, a, duration, unit = param.length, param.max_acceleration, problem.duration, param.unit
     need = 4.0 * d / duration**2
     if need >= a:
         raise InfeasibleTiming(
-            f"max_acceleration {a:g} m/s^2 is too low to cover {d:g} m in {duration:g} s with any speed law: "
-            f"rest to rest needs at least 4D/T^2 = {need:.6g} m/s^2")
+            f"{param.bound} is too low to cover {d:g} {unit} in {duration:g} s with any speed law: "
+            f"rest to rest needs at least 4{'D' if unit == 'm' else 'θ'}/T^2 = {need:.6g} {unit}/s^2")
 
 
 def _fixed_duration_start(setup: _Setup, duration: float) -> np.ndarray:

@@ -110,7 +110,7 @@ def plan_timed(problem: PlanningProblem, method: str, cost: str, weights: CostWe
     timing = problem.settings.timing
     check_timing(method, timing)
     started = time.perf_counter()
-    if np.linalg.norm(problem.goal - problem.start_point) == 0.0:
+    if problem.path_parameter().length == 0.0:
         plan = plan_fixed(cycloid_problem(problem, limits=True), weights, cost, combined)
         return replace(plan, notes=plan.notes + (f"timing {timing}: a motion of zero length stays put",))
     if timing == "optimal" and method == "global":
@@ -141,7 +141,7 @@ def _time_optimal(problem: PlanningProblem) -> TimingSolution:
 def _global_optimal(problem: PlanningProblem, weights: CostWeights, cost: str, combined: CostWeights | None,
                     started: float) -> Plan:
     """Alternate the timing (q_r(s) held) and ``global`` (timing held); keep the best plan."""
-    distance = float(np.linalg.norm(problem.goal - problem.start_point))
+    distance = problem.path_parameter().length
     red = list(problem.split().redundant)
     try:  # the first law only seeds global's path: a coarser grid does (J is second order in it)
         solution = solve_optimal(problem, weights, segments=OPTIMAL_SEGMENTS // 2)

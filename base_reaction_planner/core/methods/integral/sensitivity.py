@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import PlanningError
-from ...model.kinematics import ChainFrames, chain_frames, jacobian_of_motion
+from ...model.kinematics import ChainFrames, chain_frames
 from ...model.newton_euler import inverse_dynamics_of_motion
 from ...problem import PlanningProblem
 
@@ -66,7 +66,7 @@ class PathSensitivity:
         q = self.resolver.track(self.t, self.r_path, qr, self.problem.start_positions)
         self.q_last = q
         frames = chain_frames(self.chain, q)
-        return q, frames, jacobian_of_motion(self.chain, frames)
+        return q, frames, self.resolver.jacobian(frames)
 
     def _outputs(self, frames: ChainFrames, jac: np.ndarray, q, qdr, qddr) -> np.ndarray:
         """y per row, shape (rows, 6 + 4m), for frames (rows = count·N) and redundant rates (rows)."""
@@ -100,7 +100,7 @@ class PathSensitivity:
             stepped[i][:, self.non] += 1j * COMPLEX_STEP * tangent[:, :, i]
         stepped = stepped.reshape(r * n, -1)
         frames_c = chain_frames(self.chain, stepped)
-        y_c = self._outputs(frames_c, jacobian_of_motion(self.chain, frames_c), stepped,
+        y_c = self._outputs(frames_c, self.resolver.jacobian(frames_c), stepped,
                             np.tile(qdr, (r, 1)), np.tile(qddr, (r, 1))).reshape(r, n, -1)
         base = y[0]
         dq = y_c.imag / COMPLEX_STEP
