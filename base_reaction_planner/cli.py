@@ -117,6 +117,14 @@ def build_parser(methods, costs, timings=()) -> argparse.ArgumentParser:
                         help="end-effector goal in the base frame [m]")
     parser.add_argument("--start-positions", type=float, nargs="+", default=None, metavar="Q",
                         help="start configuration, one value per joint [rad | m]")
+    parser.add_argument("--task", default=None, choices=("position", "pose"),
+                        help="what the end effector follows: its point, or its point and orientation (default: "
+                             "config task)")
+    parser.add_argument("--goal-orientation", type=float, nargs=4, default=None, metavar=("X", "Y", "Z", "W"),
+                        help="task pose: the tool frame's goal orientation, a unit quaternion in the base frame "
+                             "(default: hold the start orientation)")
+    parser.add_argument("--max-angular-acceleration", type=float, default=None, metavar="ALPHA",
+                        help="task pose: the tool's |angular acceleration|max [rad/s^2] (default: config)")
     parser.add_argument("--timing", action="append", default=None, metavar="LAW",
                         help=f"speed law, repeatable or comma list, or all: {', '.join(timings)} (default: config "
                              "timing); each plans the selected methods that support it")
@@ -164,7 +172,7 @@ COLUMNS = (
     ("method", "<"), ("cost", "<"),
     ("peak|F0|[N]", ">"), ("rms|F0|[N]", ">"), ("peak|N0|[Nm]", ">"), ("rms|N0|[Nm]", ">"),
     ("int B dt", ">"), ("impulses", ">"), ("max|dP|[Ns]", ">"), ("max|dL|[Nms]", ">"),
-    ("|qd(T)|[rad/s]", ">"), ("ee err[m]", ">"), ("plan[s]", ">"), ("executable", "<"),
+    ("|qd(T)|[rad/s]", ">"), ("ee err[m]", ">"), ("rot err[rad]", ">"), ("plan[s]", ">"), ("executable", "<"),
 )
 
 
@@ -175,7 +183,8 @@ def summary_row(plan, label: str | None = None) -> list[str]:
         _fmt(s.peak_force, ".4g"), _fmt(s.rms_force, ".4g"), _fmt(s.peak_moment, ".4g"), _fmt(s.rms_moment, ".4g"),
         f"{_fmt(s.cost_integral, '.5g')} {INTEGRAL_UNITS.get(plan.cost, '')}".strip(),
         str(s.impulse_count), _fmt(s.max_impulse_force), _fmt(s.max_impulse_moment),
-        _fmt(s.end_speed, ".2e"), _fmt(s.max_tracking_error, ".1e"), _fmt(s.planning_time, ".2f"),
+        _fmt(s.end_speed, ".2e"), _fmt(s.max_tracking_error, ".1e"),
+        _fmt(s.max_orientation_error, ".1e") if plan.problem.task == "pose" else "-", _fmt(s.planning_time, ".2f"),
         "yes" if plan.executable else "no",
     ]
 
@@ -195,6 +204,8 @@ def format_table(plans, labels=None) -> str:
         "",
         "int B dt: the run's own cost case; Case 3 uses each method's own w1, w2 (eq. 39): compare it within a method.",
         "impulses: joint-velocity jumps (each an impulse on the base); |qd(T)|: max joint speed of the last sample.",
+        "ee err, rot err: largest distance of the tool point from the line, angle of the tool from its orientation "
+        "path (task pose).",
     ]
     return "\n".join(out)
 
@@ -259,6 +270,11 @@ def run(argv) -> int:
     _override(config, params, "start_positions", "--start-positions", args.start_positions)
     _override(config, params, "max_base_force", "--max-base-force", args.max_base_force)
     _override(config, params, "max_base_moment", "--max-base-moment", args.max_base_moment)
+    _override(config, params, "task", "--task", args.task)
+    _override(config, params, "max_angular_acceleration", "--max-angular-acceleration",
+              args.max_angular_acceleration)
+    if args.goal_orientation is not None and params["task"] != "pose":
+        raise UsageError("--goal-orientation turns the tool: it needs task pose (--task pose)")
     if args.timing_zero_end_acceleration:
         params["timing_zero_end_acceleration"] = True
     timings = _names(args.timing, TIMING_LAWS, "timing") if args.timing else [params["timing"]]
@@ -298,7 +314,8 @@ def run(argv) -> int:
     # Method-independent problems (bad start, goal, timing) fail here once, not once per method.
     problem = problem_module.PlanningProblem(
         chain, start, params["goal"], params["duration"], params["max_acceleration"],
-        tuple(params["robot.redundant_joints"]), replace(settings, timing="cycloid"))
+        tuple(params["robot.redundant_joints"]), replace(settings, timing="cycloid"), task=params["task"],
+        goal_orientation=args.goal_orientation, max_angular_acceleration=params["max_angular_acceleration"])
     if "cycloid" in timings:
         problem.path()
 

@@ -6,6 +6,7 @@ JSON (:func:`plan_to_dict`, :func:`write_json`): one object ::
      "points": [{"t", "positions", "velocities", "accelerations"}, ...],
      "base_wrench": [{"t", "force": [x, y, z], "torque": [x, y, z]}, ...],
      "start_positions", "goal", "duration", "max_acceleration",
+     "task", "goal_orientation", "max_angular_acceleration",
      "method", "cost", "timing", "summary": {...},
      "executable", "notes", "weights": {"force", "moment"},
      "jumps": [{"t", "velocity_before", "velocity_after", "impulse_force", "impulse_moment"}, ...]}
@@ -14,7 +15,9 @@ All values are plain floats, ints, strings, bools or lists of them; a
 non-finite number (which a valid plan never contains) is written as
 ``null`` so that the file stays strict JSON. SI units, base frame: force [N],
 torque = base moment N0 about the base origin [N m], impulses [N s] and
-[N m s], positions [rad | m].
+[N m s], positions [rad | m]. ``goal_orientation`` is the tool frame's goal
+(x, y, z, w) in the base frame for task ``pose`` (the start's when it is
+held), ``null`` for task ``position``.
 
 CSV (:func:`write_csv`): one header row, then one row per output sample.
 Columns, in this order (``<j>`` = each joint name, base outwards; units in
@@ -28,6 +31,11 @@ brackets, [rad] for revolute and [m] for prismatic joints)::
     N0_x[N m], N0_y[N m], N0_z[N m]        base moment about the base origin
     |F0|[N], |N0|[N m]
 
+and for task ``pose`` four more pairs, the tool frame's orientation reached
+and commanded as unit quaternions (x, y, z, w; w ≥ 0) in the base frame::
+
+    ee_qx, ee_qy, ee_qz, ee_qw, target_qx, target_qy, target_qz, target_qw
+
 Numbers are written with ``repr`` (shortest round-trip form), so reading
 them back with ``float`` gives the plan's values exactly.
 """
@@ -40,6 +48,9 @@ import math
 from pathlib import Path
 
 import numpy as np
+
+from .core.model.kinematics import end_effector_pose
+from .core.model.rotations import matrix_quaternion
 
 __all__ = ["plan_to_dict", "write_json", "write_csv", "csv_header"]
 
@@ -93,6 +104,9 @@ def plan_to_dict(plan) -> dict:
         "goal": _vec(problem.goal),
         "duration": _plain(problem.duration),
         "max_acceleration": _plain(problem.max_acceleration),
+        "task": str(problem.task),
+        "goal_orientation": _vec(matrix_quaternion(problem.goal_rotation)) if problem.task == "pose" else None,
+        "max_angular_acceleration": _plain(problem.max_angular_acceleration),
         "method": str(plan.method),
         "cost": str(plan.cost),
         "timing": str(problem.settings.timing),
@@ -129,7 +143,18 @@ def csv_header(plan) -> list[str]:
     header += [f"F0_{a}[N]" for a in "xyz"]
     header += [f"N0_{a}[N m]" for a in "xyz"]
     header += ["|F0|[N]", "|N0|[N m]"]
+    if plan.problem.task == "pose":
+        header += [f"{who}_q{a}" for who in ("ee", "target") for a in "xyzw"]
     return header
+
+
+def _orientations(plan) -> list[np.ndarray]:
+    """Task pose: the tool's quaternions reached and commanded (N, 4) each; nothing for task position."""
+    if plan.problem.task != "pose":
+        return []
+    reached = end_effector_pose(plan.problem.chain, plan.positions)[:, :3, :3]
+    commanded = plan.problem.path().evaluate(plan.time)[0][:, 3:].reshape(-1, 3, 3)
+    return [matrix_quaternion(reached), matrix_quaternion(commanded)]
 
 
 def write_csv(plan, path) -> Path:
@@ -143,6 +168,7 @@ def write_csv(plan, path) -> Path:
         plan.ee_position, plan.ee_target,
         force, moment,
         np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1),
+        *_orientations(plan),
     ])
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)

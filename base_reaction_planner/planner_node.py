@@ -65,7 +65,6 @@ from .core.errors import PlanningError
 from .core.model import joint_limits
 from .core.model.urdf import parse_urdf
 from .core.problem import PlanningProblem
-from .core.redundancy import JointSplit
 from .core.timing.planning import check_timing, cycloid_problem
 
 SERVICE_NAME = 'plan_point_to_point'
@@ -119,7 +118,8 @@ def parameter_descriptor(spec: config.ParameterSpec) -> ParameterDescriptor:
         elif spec.name == 'robot.inertias':
             constraints.append('6 values per joint of robot.joint_names')
         elif spec.name == 'robot.redundant_joints':
-            constraints.append('names from robot.joint_names, (number of joints - 3) of them')
+            constraints.append('names from robot.joint_names, (number of joints - 3) of them; task pose: '
+                               '(number of joints - 6), or the first of the (number of joints - 3)')
         else:
             constraints.append('one value per joint of robot.joint_names')
     elif spec.name == 'start_positions':
@@ -180,10 +180,10 @@ def validate_parameters(params: dict) -> None:
             f"parameter 'start_positions' needs {chain.dof} values (one per joint of robot.joint_names: "
             f"{', '.join(chain.joint_names)}), got {len(params['start_positions'])}")
     try:
-        JointSplit.from_names(chain, params['robot.redundant_joints'])
         PlanningProblem(chain, params['start_positions'], params['goal'], params['duration'],
                         params['max_acceleration'], tuple(params['robot.redundant_joints']),
-                        config.build_settings(params))
+                        config.build_settings(params), task=params['task'],
+                        max_angular_acceleration=params['max_angular_acceleration']).split()
     except PlanningError as exc:
         raise config.ConfigError(str(exc)) from None
 

@@ -39,6 +39,7 @@ from .core.errors import InvalidRequest, InvalidStartState, PlanningError
 from .core.path.timing import TIMING_LAWS
 from .core.plan import Plan
 from .core.problem import PlanningProblem
+from .core.task import POSITION, TASKS
 from .core.timing.planning import check_timing
 
 FLOAT_EPSILON = float(np.finfo(np.float32).eps)
@@ -149,6 +150,27 @@ def start_from_joint_state(msg, joint_names) -> np.ndarray:
     return np.array([positions[index[n]] for n in joint_names], dtype=float)
 
 
+UNUSED_ORIENTATIONS = ([0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0])
+"""goal_orientation values a position request may carry: all zeros, or the message's default (the identity)."""
+
+
+def _task_fields(request, params: dict) -> tuple[str, np.ndarray | None]:
+    """(task, goal orientation (x, y, z, w) or None to hold the start's) of a request; "" → the parameter."""
+    task = request.task or params['task']
+    if task not in TASKS:
+        raise InvalidRequest(f"unknown task {task!r}; known tasks: {', '.join(TASKS)}")
+    o = request.goal_orientation
+    quaternion = [float(o.x), float(o.y), float(o.z), float(o.w)]
+    _finite('goal_orientation', quaternion)
+    if task == POSITION:
+        if quaternion not in UNUSED_ORIENTATIONS:
+            raise InvalidRequest(
+                f"goal_orientation {quaternion} is given but the task is 'position' (the tool point only): "
+                "ask for task 'pose' to turn the tool, or leave goal_orientation all zeros")
+        return task, None
+    return task, (None if quaternion == UNUSED_ORIENTATIONS[0] else np.array(quaternion))
+
+
 def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
     """The planning problem, method and cost a request asks for.
 
@@ -179,6 +201,9 @@ def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
     check_timing(method, timing)
     max_base_force = _time_field('max_base_force', request.max_base_force, params, 'N')
     max_base_moment = _time_field('max_base_moment', request.max_base_moment, params, 'N m')
+    task, goal_orientation = _task_fields(request, params)
+    max_angular_acceleration = _time_field('max_angular_acceleration', request.max_angular_acceleration, params,
+                                           'rad/s^2')
 
     if start_values:
         if len(start_values) != len(names):
@@ -196,7 +221,8 @@ def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
     settings = replace(config.build_settings(params, time_step), timing=timing, max_base_force=max_base_force,
                        max_base_moment=max_base_moment)
     problem = PlanningProblem(chain, start, np.array(goal), duration, max_acceleration,
-                              tuple(params['robot.redundant_joints']), settings)
+                              tuple(params['robot.redundant_joints']), settings, task=task,
+                              goal_orientation=goal_orientation, max_angular_acceleration=max_angular_acceleration)
     return ResolvedRequest(problem, method, cost, source, bool(params['trajectory_efforts']))
 
 
@@ -335,6 +361,8 @@ def fill_response(response, resolved: ResolvedRequest, plan: Plan, baseline: Pla
     timing = resolved.problem.settings.timing
     if timing != 'cycloid':
         parts.append(f'timing {timing}: duration {plan.time[-1]:.6g} s')
+    if resolved.problem.task != POSITION:
+        parts.append(pose_summary(plan))
     if baseline is not None:
         parts.append(f'baseline (fixed): peak |F0| {baseline.summary.peak_force:.6g} N, '
                      f'peak |N0| {baseline.summary.peak_moment:.6g} N m, '
@@ -348,6 +376,17 @@ def fill_response(response, resolved: ResolvedRequest, plan: Plan, baseline: Pla
     parts.extend(n for n in plan.notes if n not in reasons)
     response.message = '. '.join(parts)
     return response
+
+
+def pose_summary(plan: Plan) -> str:
+    """What a pose plan did with the tool's orientation, in words."""
+    problem = plan.problem
+    path = problem.path_geometry()
+    error = f'largest orientation error {plan.summary.max_orientation_error:.3g} rad'
+    if path.angle == 0.0:
+        return f'task pose: the tool holds its start orientation ({error})'
+    axis = np.array2string(path.turn / path.angle, precision=4, separator=', ')
+    return f'task pose: the tool turns {path.angle:.6g} rad about {axis} (base frame) ({error})'
 
 
 def fill_error(response, exc: BaseException):

@@ -46,6 +46,8 @@ base_reaction_planner:
     goal: [1.2, -0.5, 0.2]                       # r_f [m]
     duration: 2.0                                # T [s]
     max_acceleration: 2.0                        # |a|max [m/s^2]
+    task: position                               # the tool point only (pose needs 6 joints or more)
+    max_angular_acceleration: 1.0                # task pose: the tool's |omega_dot|max [rad/s^2]
     time_step: 0.1                               # optimisation step, §8.3 [s]
     cost: combined                               # force | moment | combined (eqs. 33-39)
     method: global                               # global | local | report | fixed | pinv

@@ -72,3 +72,50 @@ def test_limit_usage_reports_the_peak_fraction_and_joint():
     free = planner.limit_usage(type(plan)(**{**plan.__dict__, "problem": type(plan.problem)(
         **{**plan.problem.__dict__, "chain": unbounded})}))
     assert free["acceleration"] is None  # no acceleration limits in the URDF
+
+
+def test_the_pose_task_from_the_command_line(tmp_path, capsys):
+    """--task pose --goal-orientation on the space arm: the JSON carries the task, the table the orientation error."""
+    from scipy.spatial.transform import Rotation
+    from test_cli import table_rows
+
+    from base_reaction_planner.core import config
+    from base_reaction_planner.core.model.kinematics import end_effector_pose
+
+    params = config.read_params_file(ARM_PARAMS, overrides={"robot_description": ARM_URDF.read_text()})
+    start = end_effector_pose(config.build_chain(params), params["start_positions"])[:3, :3]
+    goal = (Rotation.from_rotvec([0.0, 0.0, 0.2]) * Rotation.from_matrix(start)).as_quat()
+    code = cli.main(["--config", str(ARM_PARAMS), "--urdf", str(ARM_URDF), "--method", "fixed,global", "--cost",
+                     "force", "--task", "pose", "--goal-orientation", *map(str, goal), "--no-plots",
+                     "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    for method in ("fixed", "global"):
+        data = json.loads((tmp_path / f"{method}_force.json").read_text())
+        assert data["task"] == "pose"
+        assert abs(abs(sum(a * b for a, b in zip(data["goal_orientation"], goal))) - 1.0) < 1e-12
+        assert data["summary"]["max_orientation_error"] <= 1e-9
+    rows = {row[0]: row for row in table_rows(out)}
+    header = cli.COLUMNS.index(("rot err[rad]", ">"))
+    assert float(rows["global"][header]) <= 1e-9
+    assert float(rows["global"][6].split()[0]) < float(rows["fixed"][6].split()[0])  # J: global below fixed
+
+
+@pytest.mark.parametrize("args, code, words", [
+    (["--goal-orientation", "0", "0", "0", "1"], 2, ["--goal-orientation turns the tool", "--task pose"]),
+    (["--task", "pose", "--goal-orientation", "0", "0", "0.5", "0.5"], 1, ["invalid_request", "not a unit quaternion"]),
+    (["--task", "spin"], 2, ["--task", "invalid choice"]),
+], ids=["orientation_without_pose", "not_a_unit_quaternion", "unknown_task"])
+def test_pose_flag_errors(tmp_path, capsys, args, code, words):
+    got = cli.main(["--config", str(ARM_PARAMS), "--urdf", str(ARM_URDF), "--method", "fixed", "--no-plots",
+                    "--out", str(tmp_path), *args])
+    err = capsys.readouterr().err
+    assert got == code, err
+    for word in words:
+        assert word in err, (word, err)
+
+
+def test_pose_on_the_report_arm_fails_with_the_reason(tmp_path, capsys):
+    code = cli.main(["--task", "pose", "--method", "fixed", "--no-plots", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 1 and "invalid_request" in err and "at least 6 joints" in err

@@ -17,6 +17,7 @@ from base_reaction_planner.core import config, planner, problem as problem_modul
 TOP_KEYS = {
     "joint_names", "base_frame", "points", "base_wrench", "start_positions", "goal", "duration",
     "max_acceleration", "method", "cost", "timing", "summary", "executable", "notes", "weights", "jumps",
+    "task", "goal_orientation", "max_angular_acceleration",
 }
 POINT_KEYS = {"t", "positions", "velocities", "accelerations"}
 WRENCH_KEYS = {"t", "force", "torque"}
@@ -202,3 +203,35 @@ def test_csv_prismatic_joint_units(tmp_path):
     assert "q_joint_3[rad]" in header
     np.testing.assert_allclose(table[:, header.index("q_joint_4[m]")], plan.positions[:, 3], rtol=0, atol=1e-12)
 
+
+
+def test_a_pose_plan_exports_its_task_and_the_tool_orientations(tmp_path):
+    """Task pose: JSON says which task and goal orientation; the CSV's quaternion columns are the tool's
+    orientation from FK (reached) and the path's (commanded), equal up to the tracking error."""
+    from chains import seven_dof_chain
+    from scipy.spatial.transform import Rotation
+
+    from base_reaction_planner.core.model import kinematics as kin
+
+    chain = seven_dof_chain()
+    q0 = np.full(7, 0.3)
+    start = kin.end_effector_pose(chain, q0)
+    goal = Rotation.from_rotvec([0.0, 0.2, 0.1]) * Rotation.from_matrix(start[:3, :3])
+    prob = problem_module.PlanningProblem(chain, q0, start[:3, 3] + [0.05, -0.05, 0.05], 1.0, 2.0,
+                                          ("joint_2",), problem_module.PlannerSettings(sample_period=0.05),
+                                          task="pose", goal_orientation=goal.as_quat())
+    plan = planner.plan(prob, "fixed", "force")
+    data = export.plan_to_dict(plan)
+    assert data["task"] == "pose" and data["max_angular_acceleration"] == prob.max_angular_acceleration
+    quat = np.array(data["goal_orientation"])
+    assert quat[3] >= 0 and abs(abs(quat @ goal.as_quat()) - 1.0) < 1e-12  # the same rotation
+    header, table = _read_csv(export.write_csv(plan, tmp_path / "pose.csv"))
+    names = [f"{who}_q{a}" for who in ("ee", "target") for a in "xyzw"]
+    assert header[-8:] == names
+    reached = table[:, [header.index(n) for n in names[:4]]]
+    commanded = table[:, [header.index(n) for n in names[4:]]]
+    fk = Rotation.from_matrix(kin.end_effector_pose(chain, plan.positions)[:, :3, :3])
+    assert np.all(np.abs(np.sum(reached * fk.as_quat(), axis=1)) > 1 - 1e-12)
+    np.testing.assert_allclose(reached, commanded, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(commanded[-1], quat, rtol=0, atol=1e-12)
+    assert export.plan_to_dict(planner.plan(_problem(), "fixed", "force"))["goal_orientation"] is None

@@ -98,6 +98,38 @@ def test_the_space_arm_is_planned_from_its_urdf(arm):
     np.testing.assert_allclose(q[0], params["start_positions"], rtol=0, atol=1e-12)
 
 
+def test_a_pose_request_turns_the_tool_of_the_space_arm(arm):
+    """task pose + goal_orientation over the service: the core's pose plan, ending in the goal orientation."""
+    from geometry_msgs.msg import Quaternion
+    from scipy.spatial.transform import Rotation
+
+    from base_reaction_planner.core import planner as core_planner
+    from base_reaction_planner.core.model import kinematics as kin
+    from base_reaction_planner.core.problem import PlanningProblem
+
+    planner, _ = arm
+    params = planner.node.parameters_snapshot()
+    chain = config.build_chain(params)
+    start = kin.end_effector_pose(chain, np.array(params["start_positions"]))
+    goal = (Rotation.from_rotvec([0.0, 0.0, 0.3]) * Rotation.from_matrix(start[:3, :3])).as_quat()
+    response = planner.call(method="fixed", cost="force", task="pose", goal_orientation=Quaternion(
+        x=goal[0], y=goal[1], z=goal[2], w=goal[3]))
+    assert response.success, response.message
+    assert "task pose: the tool turns 0.3 rad" in response.message
+    problem = PlanningProblem(chain, params["start_positions"], params["goal"], params["duration"],
+                              params["max_acceleration"], tuple(params["robot.redundant_joints"]),
+                              config.build_settings(params), task="pose", goal_orientation=goal,
+                              max_angular_acceleration=params["max_angular_acceleration"])
+    plan = core_planner.plan(problem, "fixed", "force")
+    assert_response_matches_plan(response, plan, plan)
+    _, q, _, _ = trajectory_arrays(response.trajectory)
+    end = Rotation.from_matrix(kin.end_effector_pose(chain, q[-1])[:3, :3])
+    assert (end * Rotation.from_quat(goal).inv()).magnitude() < 1e-9
+    refused = planner.call(task="pose", goal_orientation=Quaternion(x=0.0, y=0.0, z=0.6, w=0.6))
+    assert not refused.success and refused.error_code == refused.INVALID_REQUEST
+    assert "not a unit quaternion" in refused.message
+
+
 def test_joint_limits_are_declared_for_every_joint_of_the_chain(arm):
     planner, _ = arm
     node = planner.node

@@ -307,3 +307,76 @@ def test_fill_response(srv, plan, params):
     res = conv.fill_response(srv.Response(), resolved, dataclasses.replace(plan, velocities=moving), plan, 0.1)
     assert res.success and not res.executable
     assert 'NOT EXECUTABLE: the last point is not at rest: velocity of joint_2 is 0.001' in res.message
+
+
+# ------------------------------------------------------------ task pose
+
+
+@pytest.fixture(scope='module')
+def arm_params():
+    root = PARAMS_FILE.parent.parent / 'config'
+    return config.read_params_file(root / 'space_arm_7dof.yaml',
+                                   overrides={'robot_description': (root / 'space_arm_7dof.urdf').read_text()})
+
+
+def _quaternion(x, y, z, w):
+    from geometry_msgs.msg import Quaternion
+
+    return Quaternion(x=float(x), y=float(y), z=float(z), w=float(w))
+
+
+def test_a_pose_request_becomes_a_pose_problem(arm_params):
+    q = np.array([0.1, -0.2, 0.3, 0.927])  # norm 0.99966: within the tolerance, normalised
+    resolved = conv.resolve_request(make_request(task='pose', goal_orientation=_quaternion(*q),
+                                                 max_angular_acceleration=0.7), arm_params)
+    problem = resolved.problem
+    assert problem.task == 'pose' and problem.max_angular_acceleration == 0.7
+    np.testing.assert_allclose(problem.goal_orientation, q / np.linalg.norm(q), rtol=0, atol=1e-15)
+    held = conv.resolve_request(make_request(task='pose', goal_orientation=_quaternion(0, 0, 0, 0)), arm_params)
+    assert held.problem.goal_orientation is None  # all zeros: hold the start orientation
+    assert held.problem.max_angular_acceleration == arm_params['max_angular_acceleration']  # 0: the parameter
+    # the message default (identity) is an orientation like any other
+    identity = conv.resolve_request(make_request(task='pose'), arm_params)
+    np.testing.assert_array_equal(identity.problem.goal_orientation, [0.0, 0.0, 0.0, 1.0])
+
+
+def test_the_task_parameter_applies_when_the_request_gives_none(arm_params):
+    as_pose = dict(arm_params, task='pose')
+    assert conv.resolve_request(make_request(goal_orientation=_quaternion(0, 0, 0, 0)), as_pose).problem.task == 'pose'
+    assert conv.resolve_request(make_request(), arm_params).problem.task == 'position'
+
+
+@pytest.mark.parametrize('fields, match', [
+    (dict(task='orientation'), "unknown task 'orientation'"),
+    (dict(task='position', goal_orientation=(0.0, 0.0, 1.0, 0.0)), "task is 'position'"),
+    (dict(task='pose', goal_orientation=(0.0, 0.0, 0.5, 0.5)), 'not a unit quaternion'),
+    (dict(task='pose', goal_orientation=(math.nan, 0.0, 0.0, 1.0)), 'goal_orientation must be finite'),
+    (dict(task='pose', max_angular_acceleration=-1.0), 'max_angular_acceleration must be > 0'),
+])
+def test_bad_pose_fields_are_invalid_requests(arm_params, srv, fields, match):
+    if 'goal_orientation' in fields:
+        fields['goal_orientation'] = _quaternion(*fields['goal_orientation'])
+    with pytest.raises(errors.InvalidRequest, match=match) as err:
+        conv.resolve_request(make_request(**fields), arm_params)
+    assert conv.error_code(err.value, srv.Response) == srv.Response.INVALID_REQUEST
+
+
+def test_a_position_request_may_carry_the_default_orientation(arm_params):
+    for q in ((0, 0, 0, 0), (0, 0, 0, 1)):
+        resolved = conv.resolve_request(make_request(task='position', goal_orientation=_quaternion(*q)), arm_params)
+        assert resolved.problem.goal_orientation is None
+
+
+def test_pose_on_the_four_joint_arm_is_an_invalid_request(params, srv):
+    with pytest.raises(errors.InvalidRequest, match='at least 6 joints') as err:
+        conv.resolve_request(make_request(task='pose'), params)
+    assert conv.error_code(err.value, srv.Response) == srv.Response.INVALID_REQUEST
+
+
+def test_a_pose_response_says_what_the_tool_did(arm_params, srv):
+    turn = conv.resolve_request(make_request(task='pose', method='fixed', cost='force',
+                                             goal_orientation=_quaternion(0.0, 0.0, 0.0, 0.0)), arm_params)
+    plan = planner.plan(turn.problem, 'fixed', 'force')
+    response = conv.fill_response(srv.Response(), turn, plan, plan, 0.1)
+    assert 'task pose: the tool holds its start orientation' in response.message
+    assert 'largest orientation error' in response.message
