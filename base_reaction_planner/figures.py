@@ -228,7 +228,7 @@ def figure9(plan, baselines: dict | None = None, footnote: str = DEFAULT_FOOTNOT
     """Figure 9: the redundant joint trajectory (q1 in the report) of the Case 3 (combined) ``plan``."""
     problem = plan.problem
     names = list(plan.joint_names)
-    redundant = [names.index(n) for n in problem.redundant_joints]
+    redundant = list(problem.split().redundant)  # of the problem's task (a pose task leaves m − 6)
     revolute = problem.chain.is_revolute
     label = ", ".join(f"q{k + 1}" for k in redundant)
     fig, ax = _new_figure(f"Figure 9. Redundant joint trajectory {label} of Case 3 (combined), "
@@ -290,7 +290,8 @@ def write_figures(plans_by_method_and_case: dict, out_dir, footnote: str = DEFAU
 
     Every non-baseline method gets one set, with the baselines present drawn
     for comparison; if only baselines are given, each gets its own set.
-    Figure 9 is drawn only for methods that have a Case 3 (``combined``) plan.
+    Figure 9 is drawn only for methods that have a Case 3 (``combined``) plan, and redundant joints (a pose
+    task on six joints has none).
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -309,7 +310,7 @@ def write_figures(plans_by_method_and_case: dict, out_dir, footnote: str = DEFAU
             (f"fig7_ee_y_{slug}.png", figure7(cases, others, footnote)),
             (f"fig8_ee_z_{slug}.png", figure8(cases, others, footnote)),
         ]
-        if "combined" in cases:
+        if "combined" in cases and cases["combined"].problem.split().redundant:
             figures.append((f"fig9_q1_case3_{slug}.png", figure9(cases["combined"], others, footnote)))
         for name, fig in figures:
             path = out_dir / name

@@ -119,3 +119,14 @@ def test_pose_on_the_report_arm_fails_with_the_reason(tmp_path, capsys):
     code = cli.main(["--task", "pose", "--method", "fixed", "--no-plots", "--out", str(tmp_path)])
     err = capsys.readouterr().err
     assert code == 1 and "invalid_request" in err and "at least 6 joints" in err
+
+
+def test_figure_9_of_a_pose_plan_draws_the_pose_tasks_redundant_joint():
+    """The pose task leaves one redundant joint of the four listed (the shoulder yaw): Figure 9 draws it alone."""
+    from test_core_pose import arm_plan
+
+    from base_reaction_planner import figures
+
+    fig = figures.figure9(arm_plan("hold", "fixed", "combined"))
+    assert [line.get_label() for line in fig.axes[0].get_lines()] == ["q2 (shoulder_yaw_joint), Case 3"]
+    assert "q2 of Case 3" in fig.axes[0].get_title()

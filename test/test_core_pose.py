@@ -225,6 +225,19 @@ def test_the_pose_error_is_the_rotation_vector_that_closes_the_gap():
     np.testing.assert_allclose(task.error(target, frames)[0], np.concatenate([shift, turn]), rtol=0, atol=1e-14)
 
 
+def test_newton_closes_the_orientation_gap_even_where_the_point_is_already_there():
+    """A target at the guess's own tool point but turned by 0.1 rad: IK must still turn the tool onto it."""
+    resolver = arm_problem().resolver()
+    non = list(resolver.split.nonredundant)
+    pose = kin.end_effector_pose(ARM, ARM_START)
+    turned = Rotation.from_rotvec([0.0, 0.1, 0.0]).as_matrix() @ pose[:3, :3]
+    target = np.concatenate([pose[:3, 3], turned.ravel()])
+    q, frames, _ = resolver.solve(0.0, target, ARM_START[[1]], ARM_START[non])
+    assert resolver.task.orientation_error(target, frames)[0] <= 1e-10
+    assert np.linalg.norm(frames.ee_position[0] - pose[:3, 3]) <= 1e-10
+    assert np.max(np.abs(q[0] - ARM_START)) > 1e-3
+
+
 # --- the path ----------------------------------------------------------------------------------
 
 
