@@ -385,8 +385,8 @@ def pose_summary(plan: Plan) -> str:
     error = f'largest orientation error {plan.summary.max_orientation_error:.3g} rad'
     if path.angle == 0.0:
         return f'task pose: the tool holds its start orientation ({error})'
-    axis = np.array2string(path.turn / path.angle, precision=4, separator=', ')
-    return f'task pose: the tool turns {path.angle:.6g} rad about {axis} (base frame) ({error})'
+    axis = ', '.join(f'{v:.4g}' for v in np.round(path.turn / path.angle, 4) + 0.0)  # + 0.0: no "-0"
+    return f'task pose: the tool turns {path.angle:.6g} rad about [{axis}] (base frame) ({error})'
 
 
 def fill_error(response, exc: BaseException):

@@ -19,7 +19,9 @@ base_reaction_planner:
       gravity: [0.0, 0.0, 0.0]                   # microgravity
       # Position task, 4 redundant joints. The other three (shoulder roll,
       # shoulder pitch, elbow) position the tool like an elbow arm:
-      # cond(J_n) stays below 2.9 along the default motion.
+      # cond(J_n) stays below 2.9 along the default motion. A pose task
+      # (task: pose) keeps the first one, the shoulder yaw, as the station
+      # arms do; the other six set the tool's pose (cond(J_n) about 7).
       redundant_joints: [shoulder_yaw_joint, wrist_pitch_joint, wrist_yaw_joint, wrist_roll_joint]
     # Elbow bent 86 deg, shoulder pitched forward, wrist pitched back: far from
     # the singularities (straight elbow, tool on the shoulder roll axis).
@@ -31,6 +33,9 @@ base_reaction_planner:
     # m/s^2; 1.8 is 27 % above it (the report's example: 2.0 against 1.55),
     # cycloid c = 0.78.
     max_acceleration: 1.8
+    # Task pose: the tool's |angular acceleration|max. A 0.5 rad turn in place
+    # at 2 rad/s^2 takes the wrist pitch past its 2 rad/s^2 limit; 1.0 does not.
+    max_angular_acceleration: 1.0
     cost: combined
     method: global
     # Acceleration limits (not in URDF), in MoveIt's joint_limits.yaml layout.

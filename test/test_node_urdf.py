@@ -19,6 +19,7 @@ What these tests prove:
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -128,6 +129,40 @@ def test_a_pose_request_turns_the_tool_of_the_space_arm(arm):
     refused = planner.call(task="pose", goal_orientation=Quaternion(x=0.0, y=0.0, z=0.6, w=0.6))
     assert not refused.success and refused.error_code == refused.INVALID_REQUEST
     assert "not a unit quaternion" in refused.message
+
+
+def readme_service_call(marker: str) -> dict:
+    """The request of the README's ``ros2 service call`` whose YAML contains ``marker``, as ros2 would parse it."""
+    readme = (ROOT / "README.md").read_text()
+    for block in re.findall(r"```sh\n(.*?)```", readme, re.S):
+        text = block.replace("\\\n", " ")
+        for call in re.findall(r'ros2 service call \S+ \S+\s+"(.*?)"', text, re.S):
+            if marker in call:
+                return yaml.safe_load(call)
+    raise AssertionError(f"no ros2 service call with {marker!r} in the README")
+
+
+def _fill(message, values: dict):
+    for name, value in values.items():
+        if isinstance(value, dict):
+            _fill(getattr(message, name), value)
+        else:
+            setattr(message, name, type(getattr(message, name))(value))
+
+
+def test_the_readmes_pose_service_call_plans_as_the_readme_says(arm):
+    from ros_helpers import make_request
+
+    planner, _ = arm
+    fields = readme_service_call("task: pose")
+    request = make_request()
+    _fill(request, fields)
+    response = planner.call(request)
+    assert response.success, response.message
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    said = re.search(r"`message` says `(task pose: [^`(]*)", readme).group(1)
+    assert said in response.message, (response.message, said)
+    assert "the tool turns 0.3 rad about [0, 0, 1]" in said
 
 
 def test_joint_limits_are_declared_for_every_joint_of_the_chain(arm):
