@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .cost import CostWeights, combined_weights
-from .model.kinematics import forward_kinematics
+from .model.kinematics import chain_frames
 from .model.newton_euler import inverse_dynamics, momentum
 from .problem import PlanningProblem
 
@@ -84,6 +84,7 @@ class PlanSummary:
     max_acceleration_step: float = 0.0  # largest max_i |Δq̈_i| of one step [rad/s² | m/s²]
     max_force_step: float = 0.0  # largest |ΔF₀| of one step [N]
     max_moment_step: float = 0.0  # largest |ΔN₀| of one step [N m]
+    max_orientation_error: float = 0.0  # pose task: max angle between the target and the tool's orientation [rad]
 
     def as_dict(self) -> dict:
         return {k: (dict(v) if isinstance(v, dict) else v) for k, v in self.__dict__.items()}
@@ -175,8 +176,10 @@ def assemble(
     """Evaluate the base reaction at the samples and summarise; ``started`` = time.perf_counter() at start."""
     dyn = inverse_dynamics(problem.chain, q, qd, qdd)
     force, moment = dyn.base_force, dyn.base_moment
-    target = problem.path().evaluate(t)[0]
-    ee = forward_kinematics(problem.chain, q)
+    targets = problem.path().evaluate(t)[0]
+    target = targets[:, :3]
+    frames = chain_frames(problem.chain, q)
+    ee = frames.ee_position
     fmag, nmag = np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1)
     duration = float(t[-1] - t[0])
     integrals = {
@@ -211,6 +214,7 @@ def assemble(
                            default=0.0),
         max_moment_step=max((float(np.linalg.norm(a.moment_after - a.moment_before)) for a in acceleration_steps),
                             default=0.0),
+        max_orientation_error=float(np.max(problem.task_space().orientation_error(targets, frames))),
     )
     return Plan(
         problem=problem,

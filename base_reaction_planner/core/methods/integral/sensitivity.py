@@ -24,7 +24,7 @@ import numpy as np
 
 from ...errors import PlanningError
 from ...model import compiled
-from ...model.kinematics import ChainFrames, chain_frames, jacobian_of_motion
+from ...model.kinematics import ChainFrames, chain_frames
 from ...model.newton_euler import inverse_dynamics_of_motion
 from ...problem import PlanningProblem
 
@@ -67,7 +67,7 @@ class PathSensitivity:
         q = self.resolver.track(self.t, self.r_path, qr, self.problem.start_positions)
         self.q_last = q
         frames = chain_frames(self.chain, q)
-        return q, frames, jacobian_of_motion(self.chain, frames)
+        return q, frames, self.resolver.jacobian(frames)
 
     def _outputs(self, frames: ChainFrames, jac: np.ndarray, q, qdr, qddr) -> np.ndarray:
         """y per row, shape (rows, 6 + 4m): ``count`` = rows / B rate sets (stacked) for each of the B
@@ -78,7 +78,7 @@ class PathSensitivity:
         reps = configurations // self.t.size
         v, a = np.tile(self.v, (reps, 1)), np.tile(self.a, (reps, 1))
         self.evaluations += rows
-        if compiled.enabled():
+        if compiled.enabled() and self.resolver.dim == 3:  # the kernel knows the position task only
             node = np.tile(np.arange(configurations), count)
             return compiled.path_outputs(self.chain, frames, jac, node, q, v, a, qdr, qddr, self.red, self.non)
         qd, qdd, motion = self.resolver.rates(frames.tile(count), np.tile(jac, (count, 1, 1)),
@@ -107,7 +107,7 @@ class PathSensitivity:
             stepped[i][:, self.non] += 1j * COMPLEX_STEP * tangent[:, :, i]
         stepped = stepped.reshape(r * n, -1)
         frames_c = chain_frames(self.chain, stepped)
-        y_c = self._outputs(frames_c, jacobian_of_motion(self.chain, frames_c), stepped,
+        y_c = self._outputs(frames_c, self.resolver.jacobian(frames_c), stepped,
                             np.tile(qdr, (r, 1)), np.tile(qddr, (r, 1))).reshape(r, n, -1)
         base = y[0]
         dq = y_c.imag / COMPLEX_STEP
