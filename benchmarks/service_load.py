@@ -112,6 +112,23 @@ def start_node(namespace: str) -> subprocess.Popen:
                             text=True)
 
 
+def prime(client, attempts: int = 10, timeout: float = 3.0) -> None:
+    """One answered (malformed, so cheap) request per client before the run.
+
+    Fast DDS may announce a new process's service before the server has
+    matched this client's reply reader; a reply sent in that window is lost.
+    Resending until one answer arrives closes the window, so every request
+    of the run itself gets its answer or counts as a failure.
+    """
+    for _ in range(attempts):
+        done = threading.Event()
+        future = client.call_async(make_request({"method": "no_such_method"}))
+        future.add_done_callback(lambda _f, d=done: d.set())
+        if done.wait(timeout):
+            return
+    raise RuntimeError(f"no answer from {client.srv_name} after {attempts} tries")
+
+
 @dataclass
 class LoadResult:
     sent: list  # Kind per request, in send order per client
@@ -157,6 +174,7 @@ def run(count: int = REQUESTS, clients: int = CLIENTS, warmup: int = WARMUP, tim
         for c in cli:
             if not c.wait_for_service(timeout_sec=30.0):
                 raise RuntimeError("the planner_node service did not appear")
+            prime(c)
 
         def serve(indices):
             threads = []
