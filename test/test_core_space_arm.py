@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import re
 from pathlib import Path
 
 import numpy as np
@@ -117,6 +118,25 @@ def test_global_keeps_within_every_limit_and_is_no_worse_than_fixed():
     for quantity, fraction in usage(plan).items():
         assert np.max(fraction) <= 1.0, (quantity, fraction)
     assert plan.summary.cost_integral <= limited_plan("fixed").summary.cost_integral * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("cost", ["force", "moment"])
+def test_global_converges_to_an_optimum_on_its_limits(cost):
+    """Issue 10's test: J converged between refinement levels, every limit holding, the optimum on a limit."""
+    plan = limited_plan("global") if cost == "force" else planner.plan(problem(), "global", cost)
+    notes = " | ".join(plan.notes)
+    assert "not converged" not in notes and "found no motion" not in notes, notes
+    values = [float(v) for v in re.findall(r"intervals: J = ([-+0-9.e]+)", notes)]
+    assert len(values) >= 2, notes
+    assert abs(values[-1] - values[-2]) <= plan.problem.settings.global_tolerance * abs(values[-1]), values
+    use = usage(plan)
+    assert max(np.max(f) for f in use.values()) <= 1.0, use
+    active = re.search(r"active limits: ([^|]*)", notes)
+    assert active, notes
+    joint, quantity = re.match(r"(\w+) (\w+)", active.group(1)).groups()
+    assert use[quantity][CHAIN.joint_names.index(joint)] > 0.98, (joint, quantity, use)  # it is reached
+    fixed = planner.plan(problem(), "fixed", cost)
+    assert plan.summary.cost_integral < 0.95 * fixed.summary.cost_integral
 
 
 def test_without_limits_global_whirls_the_wrist():
