@@ -8,7 +8,7 @@
 #   make run     start the planner node with config/nasa_4dof.yaml
 #                (another arm: make run PARAMS=config/space_arm_7dof.yaml URDF=config/space_arm_7dof.urdf)
 #   make demo    tools/demo.py
-#   make bench   benchmarks/run.py, service_call.py, timing.py, service_load.py
+#   make bench   benchmarks/run.py, service_call.py, space_arm.py, timing.py, service_load.py
 #   make mutate  mutation testing of core/ (mutmut; slow, not in CI)
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
@@ -121,6 +121,7 @@ demo: $(STAMP_PKG)
 bench: $(STAMP_PKG)
 	$(VPY) benchmarks/run.py
 	$(VPY) benchmarks/service_call.py
+	$(VPY) benchmarks/space_arm.py
 	$(VPY) benchmarks/timing.py
 	$(VPY) benchmarks/service_load.py
 

@@ -12,10 +12,12 @@ exploit between samples). The joint position, velocity, acceleration and
 effort limits are constraints at every quadrature node. The nonlinear program
 (:mod:`.objective`) is solved by a damped SQP method (:mod:`...solvers.sqp`):
 Gauss–Newton steps far from the optimum, the exact Hessian of the Lagrangian
-near it. The spline is refined (``global_intervals``, doubled; knots even in
-the timing law's own parameter, so dense where the path changes fast), each
-level warm-started from the last, until J changes by less than
-``global_tolerance`` relative. Limits that hold at the nodes but not on the
+near it. The spline is refined, each level warm-started from the last, until
+J changes by less than ``global_tolerance`` relative: from
+``global_intervals`` every interval is bisected up to UNIFORM_INTERVALS, then
+only those where one limit's activity switches (:class:`Level`); knots lie on
+a dyadic grid in the timing law's own parameter, so dense where the path
+changes fast. Limits that hold at the nodes but not on the
 output grid are moved inwards by twice the overshoot and the last level is
 solved again. If no plan within the limits is found the result is the
 ``fixed`` motion (q_r held), when that is within them, with a note saying so.
@@ -238,8 +240,12 @@ def _active_limits(nlp: IntegralProblem, result: SQPResult) -> list[str]:
 
 
 def optimise(problem: PlanningProblem, weights: CostWeights,
-             starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None):
-    """Converged optimum: (levels, converged, the level grid, why refinement stopped short); ``starts`` maps labels to (t, q) of other plans, extra first-level guesses.
+             starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None, held_start: bool = True):
+    """Converged optimum: (levels, converged, the level grid, why refinement stopped short).
+
+    ``starts`` maps labels to (t, q) of other plans, extra first-level guesses
+    beside the held motion (q_r = q_r0), or instead of it without ``held_start``
+    (multi-start studies: benchmarks/space_arm.py).
 
     Levels bisect every spline interval until there are UNIFORM_INTERVALS,
     then only the intervals where the set of active limits changes (see
@@ -262,7 +268,7 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
                 raise exc.__cause__ if isinstance(exc.__cause__, PlanningError) else exc
             regularisation = REGULARISATION * held * problem.duration
             nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation)
-            candidates = [np.zeros(nlp.size)]
+            candidates = [np.zeros(nlp.size)] if held_start or not starts else []
             for t_s, q_s in (starts or {}).values():
                 offsets = _interpolate(nlp.sens.t, t_s, q_s[:, red]) - nlp.qr0
                 candidates.append(nlp.basis.fit(offsets))
@@ -288,12 +294,13 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
 
 
 def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, combined: CostWeights | None = None,
-                starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> Plan:
-    """The integral-cost optimum within the limits, rest to rest; see the module docstring."""
+                starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None, held_start: bool = True) -> Plan:
+    """The integral-cost optimum within the limits, rest to rest; see the module docstring (and :func:`optimise`
+    for ``starts`` and ``held_start``)."""
     started = time.perf_counter()
     chain = problem.chain
     try:
-        levels, converged, grid, stopped = optimise(problem, weights, starts)
+        levels, converged, grid, stopped = optimise(problem, weights, starts, held_start)
     except EvaluationFailure as exc:
         raise JointLimitViolation(f"the global method found no motion it can evaluate: {exc}") from None
     final = levels[-1]
