@@ -40,6 +40,24 @@ def test_qp_matches_a_known_solution():
     np.testing.assert_allclose(result.multipliers, [2.0, 0.0], atol=1e-12)
 
 
+@pytest.mark.parametrize("scale", [1e3, 1e6])
+def test_qp_holds_a_row_of_large_norm_in_its_own_units(scale):
+    """A constraint of large norm (a spline's second derivative on a short interval, divided by its limit),
+    violated at the unconstrained minimum by 1e-5 in its own units (1e-8 or 1e-11 relative to its norm), is
+    enforced: the tolerance is in the constraint's units, not times its norm (that let 2e-5 past a limit)."""
+    rng = np.random.default_rng(7)
+    hessian, gradient, rows, h = _random_qp(rng, 12, 10)
+    free = -np.linalg.solve(hessian, gradient)
+    row = scale * rng.normal(size=12)
+    row -= (row @ free) / (free @ free) * free  # row · free = 0: h of order 1, as in the SQP's subproblems
+    rows = np.vstack([rows, row])
+    h = np.append(np.maximum(h, rows[:-1] @ free + 1.0), -1e-5)  # only the last row is violated
+    result = solve_qp(hessian, gradient, rows, h)
+    assert result.feasible and result.multipliers[-1] > 0.0
+    rounding = 1e-14 * np.linalg.norm(row) * (1.0 + np.linalg.norm(result.x))
+    assert rows[-1] @ result.x - h[-1] <= 1e-10 * (1.0 + abs(h[-1])) + rounding < 1e-5
+
+
 def test_qp_reports_inconsistent_constraints():
     result = solve_qp(np.eye(2), np.zeros(2), np.array([[1.0, 0.0], [-1.0, 0.0]]), np.array([-1.0, -1.0]))
     assert not result.feasible

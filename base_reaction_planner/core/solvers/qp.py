@@ -45,8 +45,12 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: n
              tolerance: float = 1e-10, max_iterations: int | None = None) -> QPResult:
     """Minimise ½ xᵀHx + gᵀx subject to G x ≤ h, H symmetric positive definite.
 
-    ``tolerance`` is the violation, relative to each row's norm, accepted as
-    satisfied. Raises ``numpy.linalg.LinAlgError`` if H is not positive definite.
+    ``tolerance`` is the violation accepted as satisfied, in each constraint's
+    own units, relative to 1 + |h_i| (and no finer than the rounding of
+    G_i x): a row with a large norm (a spline's second derivative on a short
+    interval) is held as tightly as any other; the most violated row is
+    chosen relative to its norm. Raises
+    ``numpy.linalg.LinAlgError`` if H is not positive definite.
     """
     n = gradient.size
     normals = -np.asarray(g_rows, dtype=float).reshape(-1, n)  # GI form: nᵢᵀx ≥ bᵢ
@@ -81,14 +85,17 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: n
         del active[position]
         del dual[position]
 
+    own_units = tolerance * (1.0 + np.abs(bounds))
     while iterations < limit:
-        slack = (normals @ x - bounds) / norms
+        excess = normals @ x - bounds
+        accepted = own_units + 1e-14 * norms * (1.0 + float(np.linalg.norm(x)))  # and no finer than rounding
+        slack = np.where(excess >= -accepted, np.inf, excess / norms)
         if active:
             slack[active] = np.inf
         if count == 0:
             return result(True)
         p = int(np.argmin(slack))
-        if slack[p] >= -tolerance:
+        if not np.isfinite(slack[p]):
             return result(True)
         normal, bound = normals[p], bounds[p]
         added = 0.0  # the new constraint's multiplier
