@@ -2,7 +2,7 @@
 
 Rows, all measured in one run on this machine (times: best of ``--repeat``):
 
-* ``fixed``, ``pinv`` and ``global`` for the force and moment cases, and
+* ``fixed``, ``pinv``, ``local`` and ``global`` for the force and moment cases, and
   ``combined`` with the weights of the global force and moment plans;
   ``global combined`` also timed with the plans its weights need;
 * per global row: J = ∫B dt, whether J converged between refinement levels
@@ -87,7 +87,7 @@ def main() -> None:
     print(header)
     print("-" * len(header))
     plans = {}
-    for method in ("global", "fixed", "pinv"):  # global first: its force and moment plans fix the weights
+    for method in ("global", "fixed", "pinv", "local"):  # global first: its force and moment plans fix the weights
         for cost in ("force", "moment", "combined"):
             weights = None
             if cost == "combined":

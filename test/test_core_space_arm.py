@@ -9,7 +9,8 @@ What these tests prove:
   the cycloid's minimum, and a start away from singularities (cond(J_n) small
   along the whole default motion).
 * ``fixed`` and ``pinv`` plan the default motion within every limit, with
-  margin; ``global`` within every limit and no worse than ``fixed``.
+  margin; ``global`` within every limit and no worse than ``fixed``, converged on
+  the limits it rides; ``local`` within every limit (its steps bounded by them).
 * Why the limits matter: with them removed, ``global`` reaches a much smaller
   ∫|F₀|² dt by whirling the wrist (speeds, accelerations) and loading the
   shoulder beyond what the arm can do; check_limits refuses that plan.
@@ -26,7 +27,7 @@ import numpy as np
 import pytest
 
 from base_reaction_planner.core import config, planner
-from base_reaction_planner.core.errors import JointLimitViolation, PlanningError
+from base_reaction_planner.core.errors import JointLimitViolation
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model.chain import JointLimits
 from base_reaction_planner.core.model.urdf import parse_urdf
@@ -157,9 +158,13 @@ def test_without_limits_global_whirls_the_wrist():
         planner.check_limits(limited)
 
 
-@pytest.mark.xfail(strict=True, raises=PlanningError,
-                   reason="known: `local` on the space arm loses the path (IK) with cost force and spins the wrist "
-                          "roll past its position limit with cost moment (per-step optimum without limits)")
-def test_local_plans_the_space_arm_within_its_limits():
-    plan = planner.plan(problem(), "local", "force")
-    assert max(np.max(f) for f in usage(plan).values()) <= 1.0
+@pytest.mark.parametrize("cost", ["force", "moment"])
+def test_local_plans_the_space_arm_within_its_limits(cost):
+    """The per-step optimum alone spins the light wrist (a reaction wheel) past its limits, or loses the path;
+    with the redundant joints' limits as bounds on each step it keeps within every limit and still beats fixed."""
+    plan = planner.plan(problem(), "local", cost)
+    use = usage(plan)
+    assert plan.executable and max(np.max(f) for f in use.values()) <= 1.0, use
+    assert np.all(plan.positions >= CHAIN.lower_limits) and np.all(plan.positions <= CHAIN.upper_limits)
+    assert max(np.max(use["velocity"]), np.max(use["acceleration"])) > 0.99  # a bound is what holds it
+    assert plan.summary.cost_integral < 0.9 * planner.plan(problem(), "fixed", cost).summary.cost_integral

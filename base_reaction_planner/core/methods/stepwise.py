@@ -9,7 +9,8 @@ step end t₁, the only instant the report's cost sees.
   chooses q̇_r afresh at each step start, so q̇_r jumps at every boundary;
   each jump is an impulse on the base that B never sees. Not executable.
 * ``local``: c₀ = q̇_r(t₀⁻) (velocity continuity), the higher coefficients
-  free; in a terminal braking phase of length ``local_brake_time`` (started
+  free — with the default shape degree 1, within the redundant joints'
+  position, velocity and acceleration limits (:mod:`.step_limits`); in a terminal braking phase of length ``local_brake_time`` (started
   at the last step boundary at or before T − local_brake_time) the redundant
   rate decays as q̇_r(t_b)(1 − 3s² + 2s³), s = (t − t_b)/(T − t_b), so the arm
   is at rest at T with q̈_r(T) = 0.
@@ -23,7 +24,9 @@ from math import comb
 import numpy as np
 
 from ..cost import CostWeights
+from ..errors import PlanningError
 from .hooke_jeeves import hooke_jeeves
+from .step_limits import acceleration_bounds
 from ..model.newton_euler import base_wrench
 from ..path.line import StraightLinePath
 from ..path.pose import PosePath
@@ -119,26 +122,34 @@ def _reexpand(coefficients: np.ndarray, shift: float) -> np.ndarray:
     return out
 
 
-def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -> np.ndarray:
-    """Minimise B = ‖ρ(x)‖², ρ = √Q R at the step end, by Newton's method.
+def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30,
+           bounds: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """Minimise B = ‖ρ(x)‖², ρ = √Q R at the step end, by Newton's method, within ``bounds`` on x if given.
 
     Each iteration evaluates the point and its central differences in one
     batch (1 + 2p states for p free coefficients), giving J = ∂ρ/∂x and the
     diagonal second derivatives ρ''; the Hessian is JᵀJ + diag(Σ ρ ρ''),
     exact for p = 1 (the ``local`` default), the least-norm Gauss–Newton step
-    when that is not positive definite (e.g. fewer residuals than coefficients). A step that does not lower B is halved back
-    towards the best point. Once the model predicts a relative decrease
-    below 1e-7, the next Newton point is within rounding of the minimum and
-    is only checked, not differentiated again.
+    when that is not positive definite (e.g. fewer residuals than coefficients). A step that does not lower B,
+    or where the path cannot be followed (IK fails: a planning error), is halved back towards the best point.
+    With bounds the step is projected onto them, coefficients held at a bound the gradient pushes against
+    (projected Newton). Once the model predicts a relative decrease below 1e-7, the next Newton point is
+    within rounding of the minimum and is only checked, not differentiated again.
     """
-    x = np.asarray(x0, dtype=float).copy()
+    lo, hi = bounds if bounds is not None else (np.full(x0.size, -np.inf), np.full(x0.size, np.inf))
+    x = np.clip(np.asarray(x0, dtype=float), lo, hi)
     best_x, best_cost, predicted = x.copy(), np.inf, np.inf
     p = x.size
     for _ in range(max_iterations):
         h = 1e-4 * np.maximum(1.0, np.abs(x))
         batch = np.vstack([x, x + np.diag(h), x - np.diag(h)])
-        res = step.residuals(build(batch))[0]
-        cost = float(res[0] @ res[0])
+        try:
+            res = step.residuals(build(batch))[0]
+            cost = float(res[0] @ res[0])
+        except PlanningError:
+            if not np.isfinite(best_cost):  # the start itself cannot be followed
+                raise
+            cost = np.inf
         if cost >= best_cost:
             if predicted <= 1e-10 * best_cost:  # no real decrease was left: rounding
                 break
@@ -151,33 +162,48 @@ def newton(step: StepProblem, build, x0: np.ndarray, max_iterations: int = 30) -
         curvature = ((plus - 2.0 * res[0] + minus) / (h[:, None] ** 2)) @ res[0]
         hessian = jac.T @ jac + np.diag(curvature)
         grad = jac.T @ res[0]
-        try:
-            np.linalg.cholesky(hessian)
-            dx = -np.linalg.solve(hessian, grad)
-        except np.linalg.LinAlgError:  # not positive definite: the least-norm Gauss–Newton step
-            dx = np.linalg.lstsq(jac, -res[0], rcond=None)[0]
+        held = ((x <= lo) & (grad > 0.0)) | ((x >= hi) & (grad < 0.0))
+        free = np.flatnonzero(~held)
+        dx = np.zeros(p)
+        if free.size:
+            sub = hessian[np.ix_(free, free)]
+            try:
+                np.linalg.cholesky(sub)
+                dx[free] = -np.linalg.solve(sub, grad[free])
+            except np.linalg.LinAlgError:  # not positive definite: the least-norm Gauss–Newton step
+                dx[free] = np.linalg.lstsq(jac[:, free], -res[0], rcond=None)[0]
+        dx = np.clip(x + dx, lo, hi) - x
         predicted = -float(grad @ dx)  # B(x) − B(x + dx) for the quadratic model
         if predicted <= 1e-13 * cost:
             break
         x = x + dx
         if predicted <= 1e-7 * cost:  # quadratic convergence: this step lands within rounding of the minimum
-            res = step.residuals(build(x[None]))[0][0]
+            try:
+                res = step.residuals(build(x[None]))[0][0]
+            except PlanningError:
+                return best_x
             return x if float(res @ res) <= best_cost else best_x
     return best_x
 
 
-def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options) -> np.ndarray:
-    """The free coefficients that minimise B at the step end, by ``solver`` ("newton" or "hooke_jeeves")."""
+def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options,
+                  bounds: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """The free coefficients that minimise B at the step end, by ``solver`` ("newton" or "hooke_jeeves"),
+    within ``bounds`` if given (Hooke–Jeeves: B at the point projected onto them)."""
     if x0.size == 0:
         return x0
     if solver == "newton":
-        return newton(step, build, x0)
+        return newton(step, build, x0, bounds=bounds)
+
+    def project(x):
+        return x if bounds is None else np.clip(x, *bounds)
 
     def objective(x):
-        res = step.residuals(build(x[None]))[0][0]
+        res = step.residuals(build(project(x)[None]))[0][0]
         return float(res @ res)
 
-    return hooke_jeeves(objective, x0, options.initial_step, options.tolerance, options.max_evaluations).x
+    return project(hooke_jeeves(objective, project(x0), options.initial_step, options.tolerance,
+                                options.max_evaluations).x)
 
 
 def _sample(problem: PlanningProblem, path: StraightLinePath | PosePath, resolver: Resolver, segments: list[Segment],
@@ -242,6 +268,9 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
     boundaries = np.array(boundaries)
     if boundaries[-2] >= boundaries[-1] - 1e-12:  # a zero-length last step
         boundaries = np.delete(boundaries, -2)
+    chain = problem.chain
+    limits = (chain.lower_limits[red], chain.upper_limits[red], chain.velocity_limits[red],
+              chain.acceleration_limits[red])
     q = problem.start_positions.copy()
     qdr_prev = np.zeros(r_count)
     coeffs = np.zeros((r_count, degree + 1))
@@ -271,7 +300,11 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
             build = StepCoefficients(r_count, degree)
             free0 = build.free(_reexpand(coeffs, t0 - segments[-1].start) if segments else coeffs)
         solver = settings.report_step_solver if method == "report" else settings.step_solver
-        x = minimise_step(step, build, free0, solver, settings.hooke_jeeves)
+        bounds = None
+        if continuous and degree == 1:  # the redundant joints' limits hold on every step and in the braking
+            bounds = acceleration_bounds(q[red], qdr_prev, t1 - t0, brake_start - t1, duration - brake_start,
+                                         *limits)
+        x = minimise_step(step, build, free0, solver, settings.hooke_jeeves, bounds)
         c = build(np.asarray(x)[None])[0]
         _, force, moment, q_end = step.residuals(c[None])
         q1 = q_end[0]

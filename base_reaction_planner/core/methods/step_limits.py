@@ -1,0 +1,81 @@
+"""The redundant joints' limits as bounds on one step of ``local`` (shape degree 1).
+
+With q̇_r = c₀ + c₁ τ on a step of length Δt (c₀ fixed: velocity continuity)
+the free coefficient c₁ is the joint's acceleration over the step, and every
+limit of the redundant joint j is an interval of c₁ⱼ:
+
+* acceleration: |c₁| ≤ a;
+* velocity at the step end, q̇₁ = c₀ + c₁ Δt: |q̇₁| ≤ v, and ≤ a (L/1.5 + t_b − t₁)
+  so that the arm can still brake: from t₁ it can slow at a until the braking
+  phase starts at t_b, whose cubic (q̇ (1 − 3s² + 2s³) over L) peaks at
+  1.5 |q̇(t_b)| / L in acceleration;
+* position: the step end plus how far the joint may still travel before it
+  stops — at most q̇₁² / (2a) slowing down, then |q̇| L / 2 in the braking
+  cubic — stays within [lower, upper]. That reach is increasing in c₁, so its
+  interval is found by bisection.
+
+Limits at or beyond ±1e8 count as none, as elsewhere. The non-redundant
+joints follow from IK and are checked on the finished plan only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+NO_LIMIT = 1e8
+BISECTIONS = 60
+
+
+def _finite(values: np.ndarray) -> np.ndarray:
+    values = np.asarray(values, dtype=float)
+    return np.where(np.abs(values) >= NO_LIMIT, np.sign(values) * np.inf, values)
+
+
+def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brake: float, brake_length: float,
+                        lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi), each (r,): the interval of c₁ [rad/s² | m/s²] per redundant joint; see the module docstring.
+
+    ``q0``, ``qd0``: q_r and q̇_r at the step start; ``time_to_brake`` = t_b − t₁ ≥ 0 [s];
+    ``brake_length`` = L [s]. Where the limits leave no interval (a joint already past
+    what it can undo), one value between the conflicting bounds is returned (lo = hi): the step
+    does what it can, and the finished plan's limit check has the last word.
+    """
+    lower, upper = _finite(lower), _finite(upper)
+    velocity, acceleration = np.abs(_finite(velocity)), np.abs(_finite(acceleration))
+    speed = np.minimum(velocity, acceleration * (brake_length / 1.5 + max(time_to_brake, 0.0)))
+    lo = np.maximum(-acceleration, (-speed - qd0) / dt)
+    hi = np.minimum(acceleration, (speed - qd0) / dt)
+
+    def reach(c1: np.ndarray) -> np.ndarray:
+        """Where the joint stops at the latest, for c₁ (monotone increasing)."""
+        qd1 = qd0 + c1 * dt
+        slowing = np.where(np.isfinite(acceleration), qd1 * np.abs(qd1) / (2.0 * acceleration), 0.0)
+        return q0 + qd0 * dt + 0.5 * c1 * dt * dt + slowing + qd1 * brake_length / 2.0
+
+    span = np.where(np.isfinite(acceleration), acceleration, 1e3)  # a search bracket where c₁ is unbounded
+    lo_search = np.where(np.isfinite(lo), lo, -span)
+    hi_search = np.where(np.isfinite(hi), hi, span)
+    for bound, sign in ((upper, 1.0), (lower, -1.0)):
+        limited = np.isfinite(bound)
+        if not np.any(limited):
+            continue
+        # the largest c₁ with reach ≤ upper (sign +), the smallest with reach ≥ lower (sign −)
+        a, b = lo_search.copy(), hi_search.copy()
+        for _ in range(BISECTIONS):
+            mid = 0.5 * (a + b)
+            ok = sign * (reach(mid) - bound) <= 0.0
+            if sign > 0.0:
+                a, b = np.where(ok, mid, a), np.where(ok, b, mid)
+            else:
+                a, b = np.where(ok, a, mid), np.where(ok, mid, b)
+        edge = a if sign > 0.0 else b
+        inside_all = sign * (reach(hi_search if sign > 0.0 else lo_search) - bound) <= 0.0
+        edge = np.where(inside_all, hi_search if sign > 0.0 else lo_search, edge)
+        if sign > 0.0:
+            hi = np.where(limited, np.minimum(hi, edge), hi)
+        else:
+            lo = np.where(limited, np.maximum(lo, edge), lo)
+    empty = lo > hi  # both bounds finite there
+    middle = np.where(empty, 0.5 * (np.where(empty, lo, 0.0) + np.where(empty, hi, 0.0)), 0.0)
+    return np.where(empty, middle, lo), np.where(empty, middle, hi)
