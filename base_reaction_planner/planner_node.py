@@ -377,10 +377,17 @@ class PlannerNode(Node):
     # ------------------------------------------------------------ base_wrench
 
     def _publish_wrenches(self, wrenches, mode: str) -> None:
-        """Publish a plan's wrench samples (stamped from zero) from now on."""
+        """Publish a plan's wrench samples (stamped from zero) from now on.
+
+        The playback timer is cancelled only by its own tick: cancelling it from
+        this (the service's) thread races with the executor, which may already
+        have taken the timer as ready, and rclpy then raises "timer is canceled"
+        out of spin, which ends the node. A new plan replaces the playback under
+        the lock; the next tick of the old one finds the new one, or nothing and
+        cancels itself.
+        """
         with self._playback_lock:
             self._playback = None  # a new plan stops the previous playback
-            self._playback_timer.cancel()
             # taken under the lock: no sample of the old playback is stamped after it
             start_ns = self.get_clock().now().nanoseconds
             messages = conv.restamp(wrenches, start_ns)
@@ -391,27 +398,27 @@ class PlannerNode(Node):
             offsets = [conv.nanoseconds_of(w.header.stamp) for w in wrenches]
             self._playback = _Playback(messages, offsets, start_ns)
             self._playback_timer.reset()
-        self._publish_due()
+        self._publish_due(from_tick=False)
         executor = self.executor
         if executor is not None:
             executor.wake()  # a reset timer is not in the executor's current wait
 
-    def _publish_due(self) -> None:
+    def _publish_due(self, from_tick: bool) -> None:
+        """Publish the samples that are due; the tick (only it) cancels the timer once none are left."""
         with self._playback_lock:
             playback = self._playback
-            if playback is None:
-                self._playback_timer.cancel()
-                return
-            elapsed = self.get_clock().now().nanoseconds - playback.start_ns
-            while playback.index < len(playback.messages) and playback.offsets_ns[playback.index] <= elapsed:
-                self._wrench_publisher.publish(playback.messages[playback.index])
-                playback.index += 1
-            if playback.index >= len(playback.messages):
-                self._playback = None
+            if playback is not None:
+                elapsed = self.get_clock().now().nanoseconds - playback.start_ns
+                while playback.index < len(playback.messages) and playback.offsets_ns[playback.index] <= elapsed:
+                    self._wrench_publisher.publish(playback.messages[playback.index])
+                    playback.index += 1
+                if playback.index >= len(playback.messages):
+                    self._playback = None
+            if self._playback is None and from_tick:
                 self._playback_timer.cancel()
 
     def _on_playback_tick(self) -> None:
-        self._publish_due()
+        self._publish_due(from_tick=True)
 
     def playback_active(self) -> bool:
         with self._playback_lock:

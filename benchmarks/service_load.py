@@ -95,12 +95,15 @@ def make_request(fields: dict):
     return req
 
 
-def resident_kib(pid: int) -> int:
-    """VmRSS of a process [KiB]."""
-    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
-            return int(line.split()[1])
-    raise RuntimeError(f"no VmRSS for pid {pid}")
+def resident_kib(pid: int) -> int | None:
+    """VmRSS of a process [KiB]; None once it has exited (a zombie has none)."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return None
 
 
 def start_node(namespace: str) -> subprocess.Popen:
@@ -134,8 +137,8 @@ class LoadResult:
     sent: list  # Kind per request, in send order per client
     responses: list  # the response of each request (None: none came)
     latency: list  # [s] send → reply
-    rss_warm_kib: int  # after the first WARMUP requests
-    rss_end_kib: int
+    rss_warm_kib: int | None  # after the first WARMUP requests (None: the node had exited)
+    rss_end_kib: int | None
     wall: float  # [s] the whole run after the warm-up
     quiet_after: bool  # no base_wrench message once the last playback was due to end
     node_exit: int
@@ -247,6 +250,10 @@ def table(result: LoadResult) -> str:
 
 def main() -> int:
     result = run()
+    if result.rss_warm_kib is None or result.rss_end_kib is None or result.node_exit != 0:
+        print(f"planner_node exited ({result.node_exit}) during the run; its stderr ends:\n"
+              f"{result.node_stderr[-4000:]}", file=sys.stderr)
+        return 1
     print(table(result))
     missing = sum(r is None for r in result.responses)
     if missing:

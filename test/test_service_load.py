@@ -46,6 +46,7 @@ def _expected(params):
 def test_every_request_is_answered_correctly(result):
     from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
+    assert result.rss_end_kib is not None and result.node_exit == 0, result.node_stderr[-4000:]  # it stayed up
     params = config.read_params_file(PARAMS_FILE)
     expected = _expected(params)
     assert sum(k.name == "report" for k in result.sent) <= load.REPORT_AT_MOST
@@ -63,6 +64,7 @@ def test_every_request_is_answered_correctly(result):
 def test_memory_does_not_grow_and_no_playback_is_left_running(result):
     print(f"\nplanner_node VmRSS: {result.rss_warm_kib} KiB after {load.WARMUP} requests, "
           f"{result.rss_end_kib} KiB after {len(result.sent)}")
+    assert result.node_exit == 0 and None not in (result.rss_warm_kib, result.rss_end_kib), result.node_stderr[-4000:]
     assert result.rss_end_kib - result.rss_warm_kib <= GROWTH_KIB
     assert result.quiet_after, "base_wrench still published after every playback should have ended"
     assert result.node_exit == 0, result.node_stderr
