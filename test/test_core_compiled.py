@@ -1,7 +1,7 @@
-"""The compiled kernel of the global method's inner loop equals its NumPy reference.
+"""The compiled kernels of the global method's inner loop equal their NumPy reference.
 
 ``model.compiled.path_outputs`` (Numba) replaces Resolver.rates + Newton–Euler for the
-optimiser's many rate variants; the NumPy path stays the reference and the fallback (no
+optimiser's many rate variants, ``model.compiled.frames`` replaces kinematics.chain_frames; the NumPy path stays the reference and the fallback (no
 Numba, or BASE_REACTION_PLANNER_NUMBA=0). Both are run here on random states of three
 arms (one with a prismatic joint), real and complex (complex-step derivatives), and a whole
 global plan is made both ways.
@@ -15,6 +15,7 @@ from planning_fixtures import report_problem, seven_problem
 
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.model import compiled
+from base_reaction_planner.core.model.kinematics import chain_frames
 from base_reaction_planner.core.model.reference_arm import nasa_4dof
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
 
@@ -45,6 +46,23 @@ def test_kernel_equals_numpy_on_outputs_and_their_derivatives(name, monkeypatch)
     y_nb, dy_nb, _ = sens.first_order(qr, qdr, qddr)
     np.testing.assert_allclose(y_nb, y_np, rtol=0, atol=1e-12 * np.max(np.abs(y_np)))
     np.testing.assert_allclose(dy_nb, dy_np, rtol=0, atol=1e-11 * np.max(np.abs(dy_np)))  # complex step included
+
+
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+@pytest.mark.parametrize("kind", ["real", "complex"])
+def test_compiled_frames_equal_chain_frames(name, kind):
+    """Every field, real and imaginary parts (complex-step tangents), on random configurations."""
+    chain = PROBLEMS[name]().chain
+    rng = np.random.default_rng(5)
+    q = rng.uniform(-3.0, 3.0, (50, chain.dof))
+    if kind == "complex":
+        q = q + 1j * 1e-20 * rng.standard_normal(q.shape)
+    reference, fast = chain_frames(chain, q), compiled.frames(chain, q)
+    for field in ("rotations", "origins", "axes", "joint_points", "tool_offset"):
+        want, got = getattr(reference, field), getattr(fast, field)
+        assert got.dtype == want.dtype
+        np.testing.assert_allclose(got.real, want.real, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(got.imag, want.imag, rtol=0, atol=1e-33)
 
 
 def test_a_global_plan_is_the_same_both_ways(monkeypatch):

@@ -1,6 +1,8 @@
-"""A compiled kernel (Numba) for the global method's inner loop, the NumPy code its reference.
+"""Compiled kernels (Numba) for the global method's inner loop, the NumPy code their reference.
 
-:func:`path_outputs` does what :meth:`..redundancy.Resolver.rates` followed by
+:func:`frames` does what :func:`.kinematics.chain_frames` does (the body
+frames of many configurations, real or complex: the complex-step tangents
+of the optimiser's derivatives are most of its calls). :func:`path_outputs` does what :meth:`..redundancy.Resolver.rates` followed by
 :func:`.newton_euler.inverse_dynamics_of_motion` does for many rate variants
 at given frames: q̇ from eq. (19), q̈ from eq. (20) with J̇q̇ from the forward
 recursion, then Newton–Euler's base wrench and joint efforts. The
@@ -193,14 +195,82 @@ def _kernel(rot, org, axes, points, tool, node, jn_inv, jr, v, a, qdr, qddr, q, 
             out[k, 6 + 2 * m + i] = qdd[i]
 
 
+def _frames_kernel(q, base_rot, base_org, place_rot, place_org, axis, rev, skew, skew2, tool_local,
+                   rot, org, axes, points, tool):
+    """Fill the frames of every row of q (N, m); see :func:`.kinematics.chain_frames` (Rodrigues per joint)."""
+    n, m = q.shape
+    jr = np.zeros((3, 3), rot.dtype)
+    for k in range(n):
+        for a in range(3):
+            org[k, 0, a] = base_org[a]
+            for b in range(3):
+                rot[k, 0, a, b] = base_rot[a, b]
+        for i in range(m):
+            for a in range(3):
+                for b in range(3):
+                    jr[a, b] = rot[k, i, a, 0] * place_rot[i, 0, b] + rot[k, i, a, 1] * place_rot[i, 1, b] \
+                        + rot[k, i, a, 2] * place_rot[i, 2, b]
+            for a in range(3):
+                points[k, i, a] = org[k, i, a] + rot[k, i, a, 0] * place_org[i, 0] + rot[k, i, a, 1] * place_org[i, 1] \
+                    + rot[k, i, a, 2] * place_org[i, 2]
+                axes[k, i, a] = jr[a, 0] * axis[i, 0] + jr[a, 1] * axis[i, 1] + jr[a, 2] * axis[i, 2]
+            if rev[i]:
+                s, c = np.sin(q[k, i]), np.cos(q[k, i])
+                for a in range(3):
+                    for b in range(3):
+                        rk = jr[a, 0] * skew[i, 0, b] + jr[a, 1] * skew[i, 1, b] + jr[a, 2] * skew[i, 2, b]
+                        rk2 = jr[a, 0] * skew2[i, 0, b] + jr[a, 1] * skew2[i, 1, b] + jr[a, 2] * skew2[i, 2, b]
+                        rot[k, i + 1, a, b] = jr[a, b] + s * rk + (1.0 - c) * rk2
+                    org[k, i + 1, a] = points[k, i, a]
+            else:
+                for a in range(3):
+                    for b in range(3):
+                        rot[k, i + 1, a, b] = jr[a, b]
+                    org[k, i + 1, a] = points[k, i, a] + axes[k, i, a] * q[k, i]
+        for a in range(3):
+            tool[k, a] = rot[k, m, a, 0] * tool_local[0] + rot[k, m, a, 1] * tool_local[1] \
+                + rot[k, m, a, 2] * tool_local[2]
+
+
 @cache
 def _compiled():
-    """The kernel compiled by Numba (imported here, on first use)."""
+    """The kernels compiled by Numba (imported here, on first use)."""
     import numba  # noqa: PLC0415 - optional, and heavy: only when the kernel is used
 
     global _cross
     _cross = numba.njit(cache=True, inline="always")(_cross)
-    return numba.njit(cache=True)(_kernel)
+    return numba.njit(cache=True)(_kernel), numba.njit(cache=True)(_frames_kernel)
+
+
+def _joint_data(chain) -> tuple[np.ndarray, ...]:
+    """(placement rotations, placement offsets, axes, revolute flags, K, K²) per joint, contiguous."""
+    place = np.array([link.placement for link in chain.links], dtype=float).reshape(-1, 4, 4)
+    axis = np.array([link.axis for link in chain.links], dtype=float).reshape(-1, 3)
+    skew = np.zeros((axis.shape[0], 3, 3))
+    skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -axis[:, 2], axis[:, 1], -axis[:, 0]
+    skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = axis[:, 2], -axis[:, 1], axis[:, 0]
+    return (np.ascontiguousarray(place[:, :3, :3]), np.ascontiguousarray(place[:, :3, 3]), axis,
+            np.asarray(chain.is_revolute, dtype=np.bool_), skew, skew @ skew)
+
+
+def frames(chain, q: np.ndarray):
+    """:func:`.kinematics.chain_frames` of q (N, m), real or complex, compiled."""
+    from .kinematics import ChainFrames  # noqa: PLC0415 - kinematics does not import this module
+
+    q = np.ascontiguousarray(q)
+    q = q if np.iscomplexobj(q) else q.astype(float)
+    n, m = q.shape
+    dtype = q.dtype
+    rot = np.empty((n, m + 1, 3, 3), dtype)
+    org = np.empty((n, m + 1, 3), dtype)
+    axes = np.empty((n, m, 3), dtype)
+    points = np.empty((n, m, 3), dtype)
+    tool = np.empty((n, 3), dtype)
+    place_rot, place_org, axis, rev, skew, skew2 = _joint_data(chain)
+    _compiled()[1](q, np.ascontiguousarray(chain.base_transform[:3, :3]), np.ascontiguousarray(chain.base_transform[:3, 3]),
+                   place_rot, place_org, axis, rev, skew, skew2, np.ascontiguousarray(chain.tool_transform[:3, 3]),
+                   rot, org, axes, points, tool)
+    return ChainFrames(rot, org, axes, points, tool)
 
 
 def path_outputs(chain, frames, jac, node: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray,
@@ -214,7 +284,7 @@ def path_outputs(chain, frames, jac, node: np.ndarray, q: np.ndarray, v: np.ndar
     jr = np.ascontiguousarray(jac[:, :, red])
     dtype = np.result_type(frames.rotations, qdr, qddr)
     out = np.empty((node.size, 6 + 4 * chain.dof), dtype=dtype)
-    _compiled()(frames.rotations, frames.origins, frames.axes, frames.joint_points, frames.tool_offset,
+    _compiled()[0](frames.rotations, frames.origins, frames.axes, frames.joint_points, frames.tool_offset,
               np.asarray(node, dtype=np.int64), jn_inv, jr, np.asarray(v, dtype=dtype), np.asarray(a, dtype=dtype),
               np.asarray(qdr, dtype=dtype), np.asarray(qddr, dtype=dtype), np.asarray(q, dtype=dtype),
               chain.is_revolute, red, non, chain.masses, chain.centres_of_mass, chain.inertias,

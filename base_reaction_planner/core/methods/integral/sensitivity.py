@@ -33,6 +33,11 @@ CURVATURE_STEP = 1e-6  # forward-difference step in q_r for the curvature's q_r 
 BRANCH_JUMP = 0.5  # a warm-started IK solution farther than this from the last one [rad | m] is re-tracked
 
 
+def _frames(chain, q: np.ndarray) -> ChainFrames:
+    """Body frames of q (real or complex): compiled when Numba is there (:mod:`...model.compiled`)."""
+    return compiled.frames(chain, q) if compiled.enabled() else chain_frames(chain, q)
+
+
 class PathSensitivity:
     """Evaluates y(z) and its derivatives at fixed times ``t`` along the problem's path."""
 
@@ -66,7 +71,7 @@ class PathSensitivity:
                 pass
         q = self.resolver.track(self.t, self.r_path, qr, self.problem.start_positions)
         self.q_last = q
-        frames = chain_frames(self.chain, q)
+        frames = _frames(self.chain, q)
         return q, frames, self.resolver.jacobian(frames)
 
     def _outputs(self, frames: ChainFrames, jac: np.ndarray, q, qdr, qddr) -> np.ndarray:
@@ -106,7 +111,7 @@ class PathSensitivity:
             stepped[i][:, self.red[i]] += 1j * COMPLEX_STEP
             stepped[i][:, self.non] += 1j * COMPLEX_STEP * tangent[:, :, i]
         stepped = stepped.reshape(r * n, -1)
-        frames_c = chain_frames(self.chain, stepped)
+        frames_c = _frames(self.chain, stepped)
         y_c = self._outputs(frames_c, self.resolver.jacobian(frames_c), stepped,
                             np.tile(qdr, (r, 1)), np.tile(qddr, (r, 1))).reshape(r, n, -1)
         base = y[0]
