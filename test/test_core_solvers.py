@@ -58,6 +58,23 @@ def test_qp_holds_a_row_of_large_norm_in_its_own_units(scale):
     assert rows[-1] @ result.x - h[-1] <= 1e-10 * (1.0 + abs(h[-1])) + rounding < 1e-5
 
 
+@pytest.mark.parametrize("seed", range(20))
+def test_qp_with_a_guessed_active_set_gives_the_same_optimum(seed):
+    """The right guess is taken in one solve (0 iterations); a wrong or partial one falls back to the full
+    method: the answer is the optimum either way."""
+    rng = np.random.default_rng(100 + seed)
+    hessian, gradient, rows, h = _random_qp(rng, 10, 30)
+    exact = solve_qp(hessian, gradient, rows, h)
+    active = np.flatnonzero(exact.multipliers > 0.0)
+    right = solve_qp(hessian, gradient, rows, h, active_guess=active)
+    assert right.iterations == 0 or active.size == 0
+    wrong = solve_qp(hessian, gradient, rows, h, active_guess=np.setdiff1d(np.arange(5), active)[:3])
+    partial = solve_qp(hessian, gradient, rows, h, active_guess=active[:-1])
+    for result in (right, wrong, partial):
+        np.testing.assert_allclose(result.x, exact.x, atol=1e-9)
+        np.testing.assert_allclose(result.multipliers, exact.multipliers, atol=1e-8)
+
+
 def test_qp_reports_inconsistent_constraints():
     result = solve_qp(np.eye(2), np.zeros(2), np.array([[1.0, 0.0], [-1.0, 0.0]]), np.array([-1.0, -1.0]))
     assert not result.feasible

@@ -41,9 +41,40 @@ def _rotate_columns(j_mat: np.ndarray, i: int, k: int, c: float, s: float) -> No
     j_mat[:, k] = -s * ci + c * ck
 
 
+def _with_active_set(chol: np.ndarray, gradient: np.ndarray, rows: np.ndarray, h: np.ndarray,
+                     active: np.ndarray, tolerance: float) -> QPResult | None:
+    """The solution if ``active`` is the optimal active set (checked: KKT conditions), else None.
+
+    x = −H⁻¹(g + G_Aᵀλ) with G_A x = h_A, one solve; accepted only if λ ≥ 0 and every row
+    holds (to ``tolerance`` in its own units, as :func:`solve_qp`), so the answer is the optimum.
+    """
+    g_a = rows[active]
+    w = solve_triangular(chol, g_a.T, lower=True)  # L⁻¹ G_Aᵀ
+    u = solve_triangular(chol, gradient, lower=True)  # L⁻¹ g
+    schur = w.T @ w
+    try:
+        lam_a = np.linalg.solve(schur, -h[active] - w.T @ u)
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.isfinite(lam_a)) or np.any(lam_a < 0.0):
+        return None
+    x = -solve_triangular(chol.T, u + w @ lam_a, lower=False)
+    excess = rows @ x - h
+    if np.any(excess > tolerance * (1.0 + np.abs(h)) + 1e-14 * np.linalg.norm(rows, axis=1) * (1.0 + np.linalg.norm(x))):
+        return None
+    multipliers = np.zeros(h.size)
+    multipliers[active] = lam_a
+    return QPResult(x, multipliers, True, 0)
+
+
 def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: np.ndarray,
-             tolerance: float = 1e-10, max_iterations: int | None = None) -> QPResult:
+             tolerance: float = 1e-10, max_iterations: int | None = None,
+             active_guess: np.ndarray | None = None) -> QPResult:
     """Minimise ½ xᵀHx + gᵀx subject to G x ≤ h, H symmetric positive definite.
+
+    ``active_guess`` (row indices, e.g. the last SQP iteration's active set) is tried first by one
+    equality-constrained solve; if the KKT conditions hold there that is the answer (iterations 0),
+    otherwise the dual active-set method runs from scratch.
 
     ``tolerance`` is the violation accepted as satisfied, in each constraint's
     own units, relative to 1 + |h_i| (and no finer than the rounding of
@@ -57,6 +88,12 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: n
     bounds = -np.asarray(h, dtype=float).reshape(-1)
     count = normals.shape[0]
     chol = np.linalg.cholesky(hessian)
+    if active_guess is not None and len(active_guess) and len(active_guess) <= n:
+        rows = np.asarray(g_rows, dtype=float).reshape(-1, n)
+        guessed = _with_active_set(chol, np.asarray(gradient, dtype=float), rows, np.asarray(h, dtype=float).reshape(-1),
+                                   np.asarray(active_guess, dtype=np.int64), tolerance)
+        if guessed is not None:
+            return guessed
     j_mat = solve_triangular(chol, np.eye(n), lower=True).T  # L⁻ᵀ
     x = -j_mat @ (j_mat.T @ gradient)
     r_mat = np.zeros((n, n))

@@ -108,15 +108,16 @@ def _convexified(hessian: np.ndarray, active_rows: np.ndarray) -> np.ndarray:
     return (vectors * mended) @ vectors.T
 
 
-def _subproblem(hessian, gradient, c, rows, penalty):
-    """(step, multipliers of the rows, linearised violation) of the QP, relaxed if need be.
+def _subproblem(hessian, gradient, c, rows, penalty, active_guess=None):
+    """(step, multipliers of the rows, linearised violation) of the QP, relaxed if need be; ``active_guess``
+    (row positions: the last iterate's active constraints) is tried first (:func:`.qp.solve_qp`).
 
     When the linearised constraints are inconsistent, the ones violated now
     (c > 0) are relaxed together: c_k + ∇c_k d ≤ θ c_k with 0 ≤ θ ≤ 1 and a
     cost ν θ Σ c_k (d = 0, θ = 1 is feasible); the others stay hard.
     """
     n = gradient.size
-    result = solve_qp(hessian, gradient, rows, -c)
+    result = solve_qp(hessian, gradient, rows, -c, active_guess=active_guess)
     if result.feasible:
         return result.x, result.multipliers, 0.0
     violated = c > 0.0
@@ -166,7 +167,8 @@ def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOp
         index, rows = jac
         model = _convexified(hess, rows[lam[index] > 0.0])
         diagonal = np.maximum(np.diag(model), 1e-12 * float(np.max(np.diag(model))))
-        d, lam_rows, lin_violation = _subproblem(model + damping * np.diag(diagonal), g, c[index], rows, penalty)
+        d, lam_rows, lin_violation = _subproblem(model + damping * np.diag(diagonal), g, c[index], rows, penalty,
+                                                 np.flatnonzero(lam[index] > 0.0))
         lam_new = np.zeros(c.size)
         lam_new[index] = lam_rows
         if lam_new.size and lin_violation == 0.0:  # relaxed multipliers scale with ν itself: no update from them
