@@ -22,7 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
-NO_LIMIT = 1e8
+from ..model.chain import NO_LIMIT
+
 BISECTIONS = 60
 
 

@@ -81,6 +81,10 @@ class Inertial:
         return Inertial(mass, com, inertia, self.owner)
 
 
+NO_LIMIT = 1e8
+"""A limit at or beyond ±this is none to the optimisers (the parameter table's ±1e9 placeholders)."""
+
+
 @dataclass(frozen=True)
 class JointLimits:
     """Position [rad | m], speed [rad/s | m/s], acceleration [rad/s² | m/s²] and effort [N m | N] limits.

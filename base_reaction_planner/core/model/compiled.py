@@ -26,6 +26,8 @@ from functools import cache
 
 import numpy as np
 
+from .kinematics import ChainFrames, axis_skews
+
 ENV = "BASE_REACTION_PLANNER_NUMBA"
 
 
@@ -246,17 +248,14 @@ def _joint_data(chain) -> tuple[np.ndarray, ...]:
     """(placement rotations, placement offsets, axes, revolute flags, K, K²) per joint, contiguous."""
     place = np.array([link.placement for link in chain.links], dtype=float).reshape(-1, 4, 4)
     axis = np.array([link.axis for link in chain.links], dtype=float).reshape(-1, 3)
-    skew = np.zeros((axis.shape[0], 3, 3))
-    skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -axis[:, 2], axis[:, 1], -axis[:, 0]
-    skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = axis[:, 2], -axis[:, 1], axis[:, 0]
+    skews = [axis_skews(k) for k in axis]
     return (np.ascontiguousarray(place[:, :3, :3]), np.ascontiguousarray(place[:, :3, 3]), axis,
-            np.asarray(chain.is_revolute, dtype=np.bool_), skew, skew @ skew)
+            np.asarray(chain.is_revolute, dtype=np.bool_), np.array([k for k, _ in skews]).reshape(-1, 3, 3),
+            np.array([k2 for _, k2 in skews]).reshape(-1, 3, 3))
 
 
-def frames(chain, q: np.ndarray):
+def frames(chain, q: np.ndarray) -> ChainFrames:
     """:func:`.kinematics.chain_frames` of q (N, m), real or complex, compiled."""
-    from .kinematics import ChainFrames  # noqa: PLC0415 - kinematics does not import this module
-
     q = np.ascontiguousarray(q)
     q = q if np.iscomplexobj(q) else q.astype(float)
     n, m = q.shape

@@ -89,7 +89,7 @@ def chain_frames(chain: SerialChain, q) -> ChainFrames:
         axes[:, i] = joint_rot @ link.axis
         if rev[i]:
             # R·Rot(k, q) = R + sin q · R K + (1 − cos q) · R K² (Rodrigues), K = [k]×
-            skew, skew2 = _axis_skews(link.axis)
+            skew, skew2 = axis_skews(link.axis)
             s, c = np.sin(q[:, i])[:, None, None], np.cos(q[:, i])[:, None, None]
             rot[:, i + 1] = joint_rot + s * (joint_rot @ skew) + (1.0 - c) * (joint_rot @ skew2)
             org[:, i + 1] = points[:, i]
@@ -100,7 +100,8 @@ def chain_frames(chain: SerialChain, q) -> ChainFrames:
     return ChainFrames(rot, org, axes, points, tool)
 
 
-def _axis_skews(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def axis_skews(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(K, K²) for a unit axis k: K = [k]×, the cross-product matrix of Rodrigues' formula."""
     k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
     return k, k @ k
 

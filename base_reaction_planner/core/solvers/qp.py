@@ -41,26 +41,29 @@ def _rotate_columns(j_mat: np.ndarray, i: int, k: int, c: float, s: float) -> No
     j_mat[:, k] = -s * ci + c * ck
 
 
+def _accepted(tolerance: float, h: np.ndarray, row_norms: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Per row, the violation of G x ≤ h counted as satisfied: ``tolerance`` in the row's own units
+    (relative to 1 + |h|), and no finer than the rounding of G x."""
+    return tolerance * (1.0 + np.abs(h)) + 1e-14 * row_norms * (1.0 + float(np.linalg.norm(x)))
+
+
 def _with_active_set(chol: np.ndarray, gradient: np.ndarray, rows: np.ndarray, h: np.ndarray,
-                     active: np.ndarray, tolerance: float) -> QPResult | None:
+                     row_norms: np.ndarray, active: np.ndarray, tolerance: float) -> QPResult | None:
     """The solution if ``active`` is the optimal active set (checked: KKT conditions), else None.
 
     x = −H⁻¹(g + G_Aᵀλ) with G_A x = h_A, one solve; accepted only if λ ≥ 0 and every row
-    holds (to ``tolerance`` in its own units, as :func:`solve_qp`), so the answer is the optimum.
+    holds (:func:`_accepted`, as in :func:`solve_qp`), so the answer is the optimum.
     """
-    g_a = rows[active]
-    w = solve_triangular(chol, g_a.T, lower=True)  # L⁻¹ G_Aᵀ
+    w = solve_triangular(chol, rows[active].T, lower=True)  # L⁻¹ G_Aᵀ
     u = solve_triangular(chol, gradient, lower=True)  # L⁻¹ g
-    schur = w.T @ w
     try:
-        lam_a = np.linalg.solve(schur, -h[active] - w.T @ u)
+        lam_a = np.linalg.solve(w.T @ w, -h[active] - w.T @ u)
     except np.linalg.LinAlgError:
         return None
     if not np.all(np.isfinite(lam_a)) or np.any(lam_a < 0.0):
         return None
     x = -solve_triangular(chol.T, u + w @ lam_a, lower=False)
-    excess = rows @ x - h
-    if np.any(excess > tolerance * (1.0 + np.abs(h)) + 1e-14 * np.linalg.norm(rows, axis=1) * (1.0 + np.linalg.norm(x))):
+    if np.any(rows @ x - h > _accepted(tolerance, h, row_norms, x)):
         return None
     multipliers = np.zeros(h.size)
     multipliers[active] = lam_a
@@ -88,17 +91,16 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: n
     bounds = -np.asarray(h, dtype=float).reshape(-1)
     count = normals.shape[0]
     chol = np.linalg.cholesky(hessian)
-    if active_guess is not None and len(active_guess) and len(active_guess) <= n:
-        rows = np.asarray(g_rows, dtype=float).reshape(-1, n)
-        guessed = _with_active_set(chol, np.asarray(gradient, dtype=float), rows, np.asarray(h, dtype=float).reshape(-1),
+    norms = np.linalg.norm(normals, axis=1)
+    norms[norms == 0.0] = 1.0
+    if active_guess is not None and 0 < len(active_guess) <= n:
+        guessed = _with_active_set(chol, np.asarray(gradient, dtype=float), -normals, -bounds, norms,
                                    np.asarray(active_guess, dtype=np.int64), tolerance)
         if guessed is not None:
             return guessed
     j_mat = solve_triangular(chol, np.eye(n), lower=True).T  # L⁻ᵀ
     x = -j_mat @ (j_mat.T @ gradient)
     r_mat = np.zeros((n, n))
-    norms = np.linalg.norm(normals, axis=1)
-    norms[norms == 0.0] = 1.0
     active: list[int] = []
     dual: list[float] = []
     limit = max_iterations if max_iterations is not None else 10 * (n + count) + 100
@@ -122,11 +124,9 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: n
         del active[position]
         del dual[position]
 
-    own_units = tolerance * (1.0 + np.abs(bounds))
     while iterations < limit:
         excess = normals @ x - bounds
-        accepted = own_units + 1e-14 * norms * (1.0 + float(np.linalg.norm(x)))  # and no finer than rounding
-        slack = np.where(excess >= -accepted, np.inf, excess / norms)
+        slack = np.where(excess >= -_accepted(tolerance, bounds, norms, x), np.inf, excess / norms)
         if active:
             slack[active] = np.inf
         if count == 0:

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..model.chain import NO_LIMIT
 from .coefficients import PathCoefficients
 
 
@@ -161,13 +162,9 @@ class Limits:
     joint_names: tuple[str, ...] = ()
 
 
-USABLE_LIMIT = 1e8
-"""A limit at or above this is 'none' (the parameter table's 1e9 placeholders)."""
-
-
 def _finite(values) -> np.ndarray:
     values = np.asarray(values, dtype=float)
-    return np.isfinite(values) & (values < USABLE_LIMIT)
+    return np.isfinite(values) & (values < NO_LIMIT)
 
 
 def build_bounds(coef: PathCoefficients, maps: SegmentMaps, limits: Limits) -> list:

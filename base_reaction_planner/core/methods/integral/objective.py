@@ -26,11 +26,11 @@ import numpy as np
 
 from ...cost import CostWeights
 from ...errors import PlanningError
+from ...model.chain import NO_LIMIT
 from ...solvers.sqp import EvaluationFailure
 from .basis import SplineBasis
 from .sensitivity import PathSensitivity
 
-NO_LIMIT = 1e8
 SCREEN = 0.25  # node constraints further than this fraction of their limit from it stay out of the subproblems
 INSIDE = 2e-6  # every limit is moved in by this fraction: a solution within the optimiser's tolerance is within it
 
