@@ -11,8 +11,8 @@ limit of the redundant joint j is an interval of c₁ⱼ:
   1.5 |q̇(t_b)| / L in acceleration;
 * position: the step end plus how far the joint may still travel before it
   stops — at most q̇₁² / (2a) slowing down, then |q̇| L / 2 in the braking
-  cubic — stays within [lower, upper]. That reach is increasing in c₁, so its
-  interval is found by bisection.
+  cubic — stays within [lower, upper]. That reach is strictly increasing
+  and piecewise quadratic in the end speed, so each bound is a closed-form root.
 
 Limits at or beyond ±1e8 count as none, as elsewhere. The non-redundant
 joints follow from IK and are checked on the finished plan only.
@@ -24,12 +24,16 @@ import numpy as np
 
 from ..model.chain import NO_LIMIT
 
-BISECTIONS = 60
-
 
 def _finite(values: np.ndarray) -> np.ndarray:
     values = np.asarray(values, dtype=float)
     return np.where(np.abs(values) >= NO_LIMIT, np.sign(values) * np.inf, values)
+
+
+def _end_speed_reaching(target: np.ndarray, slope: float, acceleration: np.ndarray) -> np.ndarray:
+    """The end speed y with y |y| / (2a) + b y = R: y = 2R / (b + √(b² + 2|R|/a)) (R / b for a = inf),
+    the root of a strictly increasing function, in the form without cancellation."""
+    return 2.0 * target / (slope + np.sqrt(slope * slope + 2.0 * np.abs(target) / acceleration))
 
 
 def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brake: float, brake_length: float,
@@ -47,33 +51,13 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
     speed = np.minimum(velocity, acceleration * (brake_length / 1.5 + max(time_to_brake, 0.0)))
     lo = np.maximum(-acceleration, (-speed - qd0) / dt)
     hi = np.minimum(acceleration, (speed - qd0) / dt)
-
-    def reach(c1: np.ndarray) -> np.ndarray:
-        """Where the joint stops at the latest, for c₁ (monotone increasing)."""
-        qd1 = qd0 + c1 * dt
-        slowing = np.where(np.isfinite(acceleration), qd1 * np.abs(qd1) / (2.0 * acceleration), 0.0)
-        return q0 + qd0 * dt + 0.5 * c1 * dt * dt + slowing + qd1 * brake_length / 2.0
-
-    span = np.where(np.isfinite(acceleration), acceleration, 1e3)  # a search bracket where c₁ is unbounded
-    lo_search = np.where(np.isfinite(lo), lo, -span)
-    hi_search = np.where(np.isfinite(hi), hi, span)
-    for bound, sign in ((upper, 1.0), (lower, -1.0)):
+    # The stopping point as a function of the end speed y = q̇₀ + c₁ Δt:
+    # q₀ + q̇₀ Δt/2 + y (Δt + L)/2 + y |y| / (2a), strictly increasing in y.
+    start, slope = q0 + 0.5 * qd0 * dt, 0.5 * (dt + brake_length)
+    for bound, side in ((upper, 1.0), (lower, -1.0)):
         limited = np.isfinite(bound)
-        if not np.any(limited):
-            continue
-        # the largest c₁ with reach ≤ upper (sign +), the smallest with reach ≥ lower (sign −)
-        a, b = lo_search.copy(), hi_search.copy()
-        for _ in range(BISECTIONS):
-            mid = 0.5 * (a + b)
-            ok = sign * (reach(mid) - bound) <= 0.0
-            if sign > 0.0:
-                a, b = np.where(ok, mid, a), np.where(ok, b, mid)
-            else:
-                a, b = np.where(ok, a, mid), np.where(ok, mid, b)
-        edge = a if sign > 0.0 else b
-        inside_all = sign * (reach(hi_search if sign > 0.0 else lo_search) - bound) <= 0.0
-        edge = np.where(inside_all, hi_search if sign > 0.0 else lo_search, edge)
-        if sign > 0.0:
+        edge = (_end_speed_reaching(np.where(limited, bound - start, 0.0), slope, acceleration) - qd0) / dt
+        if side > 0.0:
             hi = np.where(limited, np.minimum(hi, edge), hi)
         else:
             lo = np.where(limited, np.maximum(lo, edge), lo)
