@@ -33,8 +33,8 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-            'planner_node = base_reaction_planner.planner_node:main',
-            'base-reaction-plan = base_reaction_planner.cli:main',
+            'planner_node = base_reaction_planner.ros.node:main',
+            'base-reaction-plan = base_reaction_planner.cli.main:main',
         ],
     },
 )

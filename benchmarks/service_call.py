@@ -27,7 +27,7 @@ from rclpy.context import Context  # noqa: E402
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor  # noqa: E402
 from rclpy.logging import LoggingSeverity  # noqa: E402
 
-from base_reaction_planner.planner_node import PlannerNode  # noqa: E402
+from base_reaction_planner.ros.node import PlannerNode  # noqa: E402
 from base_reaction_planner_interfaces.srv import PlanPointToPoint  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))

@@ -32,6 +32,9 @@ import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PARAMS = ROOT / "config" / "nasa_4dof.yaml"
+JOINT_4_LIMITS = {"joint_limits.joint_4.has_position_limits": True, "joint_limits.joint_4.min_position": -6.5,
+                  "joint_limits.joint_4.max_position": 6.5}
+"""The report arm has no joint limits: joint_4 gets wide ones (never reached), so a start can lie outside them."""
 REQUESTS, CLIENTS, WARMUP = 200, 4, 20
 REPORT_AT_MOST = 3
 NAN = float("nan")
@@ -108,9 +111,10 @@ def resident_kib(pid: int) -> int | None:
 
 def start_node(namespace: str) -> subprocess.Popen:
     script = Path(sys.executable).with_name("planner_node")
-    command = [str(script)] if script.exists() else [sys.executable, "-m", "base_reaction_planner.planner_node"]
+    command = [str(script)] if script.exists() else [sys.executable, "-m", "base_reaction_planner.ros.node"]
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    return subprocess.Popen([*command, "--ros-args", "--params-file", str(PARAMS), "-r", f"__ns:={namespace}",
+    limits = [arg for name, value in JOINT_4_LIMITS.items() for arg in ("-p", f"{name}:={str(value).lower()}")]
+    return subprocess.Popen([*command, "--ros-args", "--params-file", str(PARAMS), *limits, "-r", f"__ns:={namespace}",
                              "--log-level", "warn"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
 

@@ -26,9 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
-from base_reaction_planner.core import config, planner
-from base_reaction_planner.core.cost import case_weights
-from base_reaction_planner.core.methods.integral.planner import plan_global
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner
+from base_reaction_planner.core import checks
+from base_reaction_planner.core.cost import Objective, case_weights
+from base_reaction_planner.core.methods.integral.refinement import plan_global
 from base_reaction_planner.core.plan import combined_from
 from base_reaction_planner.core.problem import PlanningProblem
 
@@ -41,10 +43,10 @@ CONFIG = Path(__file__).resolve().parents[1] / "config"
 def arm_problem() -> PlanningProblem:
     """The shipped arm's default request, as the node builds it from its two files."""
     urdf = (CONFIG / "space_arm_7dof.urdf").read_text(encoding="utf-8")
-    params = config.read_params_file(CONFIG / "space_arm_7dof.yaml", overrides={"robot_description": urdf})
-    return PlanningProblem(config.build_chain(params), params["start_positions"], params["goal"],
+    params = parameters.read_params_file(CONFIG / "space_arm_7dof.yaml", overrides={"robot_description": urdf})
+    return PlanningProblem(parameters.build_chain(params), params["start_positions"], params["goal"],
                            params["duration"], params["max_acceleration"],
-                           tuple(params["robot.redundant_joints"]), config.build_settings(params))
+                           tuple(params["robot.redundant_joints"]), parameters.build_settings(params))
 
 
 def refinement(plan) -> tuple[str, str, str]:
@@ -110,7 +112,7 @@ def main() -> None:
         values, worst = [], 0.0
         for k, start in enumerate(random_starts(problem, args.starts, seed=1)):
             began = time.perf_counter()
-            plan = planner.check_limits(plan_global(problem, case_weights(cost), cost, starts={f"random {k}": start},
+            plan = checks.check_limits(plan_global(problem, Objective(cost, case_weights(cost)), starts={f"random {k}": start},
                                                     held_start=False))
             worst = max(worst, time.perf_counter() - began)
             values.append(plan.summary.cost_integral)

@@ -21,9 +21,10 @@ from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import newton_euler as ne
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.model import reference_arm as ref
-from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
+from base_reaction_planner.core.problem import PlanningProblem
 
 # §8.1 of the report (and docs/reference-arm.md): the example every method is run on.
+from base_reaction_planner.core.settings import PlannerSettings
 REPORT_START = np.array([0.0, 0.37183426, -1.10714872, 2.1639961])
 REPORT_GOAL = np.array([1.2, -0.5, 0.2])
 REPORT_DURATION = 2.0

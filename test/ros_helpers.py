@@ -164,7 +164,7 @@ class RosRig:
         """A PlannerNode (params file, then ``overrides``) in a fresh namespace, discovered."""
         from rclpy.parameter import Parameter
 
-        from base_reaction_planner.planner_node import PlannerNode
+        from base_reaction_planner.ros.node import PlannerNode
 
         namespace = namespace or unique_namespace()
         cli_args = ['--ros-args', '--params-file', str(params_file)] if params_file else None
@@ -221,10 +221,11 @@ def make_request(request=None, **fields):
 def core_plan(params: dict, start=None, goal=None, duration=None, max_acceleration=None, time_step=None,
               method=None, cost=None):
     """The core's plan and its fixed baseline for the same inputs, built without the node's code."""
-    from base_reaction_planner.core import config, planner
+    from base_reaction_planner import parameters
+    from base_reaction_planner.core import planner
     from base_reaction_planner.core.problem import PlanningProblem
 
-    chain = config.build_chain(params)
+    chain = parameters.build_chain(params)
     problem = PlanningProblem(
         chain,
         np.asarray(params['start_positions'] if start is None else start, dtype=float),
@@ -232,7 +233,7 @@ def core_plan(params: dict, start=None, goal=None, duration=None, max_accelerati
         params['duration'] if duration is None else duration,
         params['max_acceleration'] if max_acceleration is None else max_acceleration,
         tuple(params['robot.redundant_joints']),
-        config.build_settings(params, time_step),
+        parameters.build_settings(params, time_step),
     )
     method = method or params['method']
     cost = cost or params['cost']

@@ -17,8 +17,10 @@ from pathlib import Path
 
 import pytest
 
-from base_reaction_planner import cli
-from base_reaction_planner.core import config, cost, planner
+from base_reaction_planner.cli import main as cli
+from base_reaction_planner import parameters
+from base_reaction_planner.core import cost, planner
+from base_reaction_planner.core.errors import InvalidRequest
 
 REPO = Path(__file__).resolve().parent.parent
 CONFIG = REPO / "config" / "nasa_4dof.yaml"
@@ -145,7 +147,7 @@ def test_default_methods_are_the_planners(monkeypatch, tmp_path, capsys):
 
     def fake_plan_cases(problem, method, cases):
         seen.append(method)
-        raise planner.InvalidRequest("stub")
+        raise InvalidRequest("stub")
 
     monkeypatch.setattr(planner, "plan_cases", fake_plan_cases)
     code, _, err = run_cli(capsys, "--out", tmp_path, "--no-plots")
@@ -157,7 +159,7 @@ def test_default_methods_are_the_planners(monkeypatch, tmp_path, capsys):
 def test_default_config_is_found():
     path = cli.default_config_path()
     assert path is not None and path.name == "nasa_4dof.yaml" and path.is_file()
-    assert config.read_params_file(path)["robot.joint_names"] == ["joint_1", "joint_2", "joint_3", "joint_4"]
+    assert parameters.read_params_file(path)["robot.joint_names"] == ["joint_1", "joint_2", "joint_3", "joint_4"]
 
 
 def test_help_exits_zero(capsys):

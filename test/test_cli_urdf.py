@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from base_reaction_planner import cli
-from base_reaction_planner.core import planner
+from base_reaction_planner.cli import main as cli
+from base_reaction_planner.core import checks
 from base_reaction_planner.core.model.urdf import chain_from_urdf
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -58,7 +58,7 @@ def test_limit_usage_reports_the_peak_fraction_and_joint():
     from test_core_space_arm import limited_plan
 
     plan = limited_plan("fixed")
-    use = planner.limit_usage(plan)
+    use = checks.limit_usage(plan)
     chain = plan.problem.chain
     fraction, joint = use["velocity"]
     j = chain.joint_names.index(joint)
@@ -69,7 +69,7 @@ def test_limit_usage_reports_the_peak_fraction_and_joint():
     k = chain.joint_names.index(j_pos)
     assert f_pos == pytest.approx(abs(plan.positions[:, k] - (lo[k] + hi[k]) / 2).max() / ((hi[k] - lo[k]) / 2))
     unbounded = chain_from_urdf(ARM_URDF.read_text(), tip="end_effector")
-    free = planner.limit_usage(type(plan)(**{**plan.__dict__, "problem": type(plan.problem)(
+    free = checks.limit_usage(type(plan)(**{**plan.__dict__, "problem": type(plan.problem)(
         **{**plan.problem.__dict__, "chain": unbounded})}))
     assert free["acceleration"] is None  # no acceleration limits in the URDF
 
@@ -79,11 +79,11 @@ def test_the_pose_task_from_the_command_line(tmp_path, capsys):
     from scipy.spatial.transform import Rotation
     from test_cli import table_rows
 
-    from base_reaction_planner.core import config
+    from base_reaction_planner import parameters
     from base_reaction_planner.core.model.kinematics import end_effector_pose
 
-    params = config.read_params_file(ARM_PARAMS, overrides={"robot_description": ARM_URDF.read_text()})
-    start = end_effector_pose(config.build_chain(params), params["start_positions"])[:3, :3]
+    params = parameters.read_params_file(ARM_PARAMS, overrides={"robot_description": ARM_URDF.read_text()})
+    start = end_effector_pose(parameters.build_chain(params), params["start_positions"])[:3, :3]
     goal = (Rotation.from_rotvec([0.0, 0.0, 0.2]) * Rotation.from_matrix(start)).as_quat()
     code = cli.main(["--config", str(ARM_PARAMS), "--urdf", str(ARM_URDF), "--method", "fixed,global", "--cost",
                      "force", "--task", "pose", "--goal-orientation", *map(str, goal), "--no-plots",
@@ -125,7 +125,7 @@ def test_figure_9_of_a_pose_plan_draws_the_pose_tasks_redundant_joint():
     """The pose task leaves one redundant joint of the four listed (the shoulder yaw): Figure 9 draws it alone."""
     from test_core_pose import arm_plan
 
-    from base_reaction_planner import figures
+    from base_reaction_planner.cli import figures
 
     fig = figures.figure9(arm_plan("hold", "fixed", "combined"))
     assert [line.get_label() for line in fig.axes[0].get_lines()] == ["q2 (shoulder_yaw_joint), Case 3"]

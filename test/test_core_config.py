@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 import yaml
 
-from base_reaction_planner.core import config
+from base_reaction_planner import parameters
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import newton_euler as ne
 from base_reaction_planner.core.model import reference_arm as ref
-from base_reaction_planner.core.config import ConfigError
-from base_reaction_planner.core.problem import PlannerSettings
+from base_reaction_planner.parameters import ConfigError
+from base_reaction_planner.core.settings import PlannerSettings
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "nasa_4dof.yaml"
 
@@ -33,29 +33,29 @@ def _nest(dotted: str, value) -> dict:
 
 
 def test_shipped_config_equals_the_defaults():
-    assert config.read_params_file(CONFIG) == config.defaults()
+    assert parameters.read_params_file(CONFIG) == parameters.defaults()
 
 
 def test_defaults_cover_every_parameter_once():
-    names = [spec.name for spec in config.PARAMETERS]
+    names = [spec.name for spec in parameters.PARAMETERS]
     assert len(names) == len(set(names))
-    assert set(config.defaults()) == set(names)
+    assert set(parameters.defaults()) == set(names)
 
 
 def test_shipped_config_is_the_report_s_example():
     """docs/reference-arm.md §"The motion of §8.1"."""
-    params = config.read_params_file(CONFIG)
+    params = parameters.read_params_file(CONFIG)
     np.testing.assert_allclose(params["start_positions"], [0.0, 0.37183426, -1.10714872, 2.1639961], rtol=0, atol=0)
     np.testing.assert_allclose(params["goal"], [1.2, -0.5, 0.2], rtol=0, atol=0)
     assert params["duration"] == 2.0 and params["max_acceleration"] == 2.0 and params["time_step"] == 0.1
     assert params["robot.redundant_joints"] == ["joint_1"]
-    assert config.build_chain(params).base_frame == "base_link"  # robot.base_frame '' means base_link for DH
+    assert parameters.build_chain(params).base_frame == "base_link"  # robot.base_frame '' means base_link for DH
     assert params["method"] == "global"
     np.testing.assert_allclose(params["robot.gravity"], [0.0, 0.0, 0.0])
 
 
 def test_shipped_chain_is_the_reference_arm():
-    chain = config.build_chain(config.read_params_file(CONFIG))
+    chain = parameters.build_chain(parameters.read_params_file(CONFIG))
     arm = ref.nasa_4dof()
     assert chain.joint_names == arm.joint_names
     assert chain.base_frame == arm.base_frame
@@ -74,31 +74,31 @@ def test_shipped_chain_is_the_reference_arm():
 
 
 def test_default_settings_are_the_planner_defaults():
-    assert config.build_settings(config.defaults()) == PlannerSettings()
-    assert config.build_settings(config.defaults(), time_step=0.25).time_step == 0.25
+    assert parameters.build_settings(parameters.defaults()) == PlannerSettings()
+    assert parameters.build_settings(parameters.defaults(), time_step=0.25).time_step == 0.25
 
 
 # --- files that override ------------------------------------------------------------------------
 
 
 def test_partial_file_overrides_only_what_it_names(tmp_path):
-    params = config.read_params_file(_write(tmp_path, {"duration": 3.5, "robot": {"gravity": [0.0, 0.0, -1.62]},
+    params = parameters.read_params_file(_write(tmp_path, {"duration": 3.5, "robot": {"gravity": [0.0, 0.0, -1.62]},
                                                        "hooke_jeeves": {"max_evaluations": 500}}))
-    expected = config.defaults()
+    expected = parameters.defaults()
     expected.update({"duration": 3.5, "robot.gravity": [0.0, 0.0, -1.62], "hooke_jeeves.max_evaluations": 500})
     assert params == expected
     assert isinstance(params["hooke_jeeves.max_evaluations"], int)
-    np.testing.assert_allclose(config.build_chain(params).gravity, [0.0, 0.0, -1.62])
+    np.testing.assert_allclose(parameters.build_chain(params).gravity, [0.0, 0.0, -1.62])
 
 
 def test_integers_are_accepted_for_floats(tmp_path):
-    params = config.read_params_file(_write(tmp_path, {"duration": 3, "goal": [1, 0, 0]}))
+    params = parameters.read_params_file(_write(tmp_path, {"duration": 3, "goal": [1, 0, 0]}))
     assert params["duration"] == 3.0 and isinstance(params["duration"], float)
     assert params["goal"] == [1.0, 0.0, 0.0]
 
 
 def test_wildcard_node_section_is_read(tmp_path):
-    params = config.read_params_file(_write(tmp_path, {"duration": 4.0}, node="/**"))
+    params = parameters.read_params_file(_write(tmp_path, {"duration": 4.0}, node="/**"))
     assert params["duration"] == 4.0
 
 
@@ -112,8 +112,8 @@ def test_a_seven_joint_chain_from_a_file(tmp_path):
         "position_lower": [-3.0] * m, "position_upper": [3.0] * m, "velocity_limits": [2.0] * m,
         "redundant_joints": ["j0", "j2", "j5", "j6"],
     }
-    params = config.read_params_file(_write(tmp_path, {"robot": chain_params, "start_positions": [0.1] * m}))
-    chain = config.build_chain(params)
+    params = parameters.read_params_file(_write(tmp_path, {"robot": chain_params, "start_positions": [0.1] * m}))
+    chain = parameters.build_chain(params)
     assert chain.dof == 7 and chain.joint_names == chain_params["joint_names"]
     assert list(chain.is_revolute) == [True, True, True, False, True, True, True]
     np.testing.assert_allclose(chain.velocity_limits, 2.0)
@@ -130,7 +130,7 @@ def test_config_error_is_a_value_error():
 @pytest.mark.parametrize("key", ["bogus", "robot.bogus", "hooke_jeeves.bogus", "robot.dh.a"])
 def test_unknown_key_is_an_error_naming_it(tmp_path, key):
     with pytest.raises(ConfigError, match=key.split(".")[-1]) as info:
-        config.read_params_file(_write(tmp_path, _nest(key, 1.0)))
+        parameters.read_params_file(_write(tmp_path, _nest(key, 1.0)))
     assert key in str(info.value)
 
 
@@ -150,7 +150,7 @@ def test_unknown_key_is_an_error_naming_it(tmp_path, key):
 ])
 def test_wrong_type_is_an_error(tmp_path, key, value):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
-        config.read_params_file(_write(tmp_path, _nest(key, value)))
+        parameters.read_params_file(_write(tmp_path, _nest(key, value)))
 
 
 @pytest.mark.parametrize("key,value", [
@@ -171,7 +171,7 @@ def test_wrong_type_is_an_error(tmp_path, key, value):
 ])
 def test_out_of_range_is_an_error(tmp_path, key, value):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
-        config.read_params_file(_write(tmp_path, _nest(key, value)))
+        parameters.read_params_file(_write(tmp_path, _nest(key, value)))
 
 
 @pytest.mark.parametrize("key,value", [
@@ -189,7 +189,7 @@ def test_out_of_range_is_an_error(tmp_path, key, value):
 ])
 def test_wrong_array_length_is_an_error(tmp_path, key, value):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
-        config.read_params_file(_write(tmp_path, _nest(key, value)))
+        parameters.read_params_file(_write(tmp_path, _nest(key, value)))
 
 
 @pytest.mark.parametrize("key,value", [
@@ -199,12 +199,12 @@ def test_wrong_array_length_is_an_error(tmp_path, key, value):
 ])
 def test_physically_impossible_chain_is_an_error(tmp_path, key, value):
     with pytest.raises(ConfigError):
-        config.read_params_file(_write(tmp_path, _nest(key, value)))
+        parameters.read_params_file(_write(tmp_path, _nest(key, value)))
 
 
 def test_inconsistent_limits_are_an_error(tmp_path):
     with pytest.raises(ConfigError):
-        config.read_params_file(_write(tmp_path, {"robot": {"position_lower": [1.0] * 4, "position_upper": [0.0] * 4}}))
+        parameters.read_params_file(_write(tmp_path, {"robot": {"position_lower": [1.0] * 4, "position_upper": [0.0] * 4}}))
 
 
 @pytest.mark.parametrize("text", [
@@ -219,40 +219,40 @@ def test_file_without_the_node_header_is_an_error(tmp_path, text):
     path = tmp_path / "params.yaml"
     path.write_text(text)
     with pytest.raises(ConfigError, match="ros__parameters"):
-        config.read_params_file(path)
+        parameters.read_params_file(path)
 
 
 def test_missing_file_is_an_error(tmp_path):
     with pytest.raises(ConfigError, match="nothing.yaml"):
-        config.read_params_file(tmp_path / "nothing.yaml")
+        parameters.read_params_file(tmp_path / "nothing.yaml")
 
 
 def test_invalid_yaml_is_an_error(tmp_path):
     path = tmp_path / "params.yaml"
     path.write_text("base_reaction_planner:\n  ros__parameters:\n    duration: [1, 2\n")
     with pytest.raises(ConfigError):
-        config.read_params_file(path)
+        parameters.read_params_file(path)
 
 
 def test_invalid_yaml_error_is_one_line(tmp_path):
     path = tmp_path / "params.yaml"
     path.write_text("base_reaction_planner:\n  ros__parameters:\n    duration: [1, 2\n")
     with pytest.raises(ConfigError) as info:
-        config.read_params_file(path)
+        parameters.read_params_file(path)
     assert "\n" not in str(info.value)
 
 
 def test_other_errors_are_one_line(tmp_path):
     for params in ({"bogus": 1}, {"duration": "fast"}, {"robot": {"dh_a": [1.0]}}):
         with pytest.raises(ConfigError) as info:
-            config.read_params_file(_write(tmp_path, params))
+            parameters.read_params_file(_write(tmp_path, params))
         assert "\n" not in str(info.value)
 
 
 def test_check_value_directly():
-    assert config.check_value("duration", 3) == 3.0
-    assert config.check_value("shape_degree", 2.0) == 2
+    assert parameters.check_value("duration", 3) == 3.0
+    assert parameters.check_value("shape_degree", 2.0) == 2
     with pytest.raises(ConfigError, match="nope"):
-        config.check_value("nope", 1)
+        parameters.check_value("nope", 1)
     with pytest.raises(ConfigError):
-        config.check_value("max_condition", 1.0)  # below its bound
+        parameters.check_value("max_condition", 1.0)  # below its bound

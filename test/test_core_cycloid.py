@@ -20,7 +20,7 @@ from scipy.optimize import minimize_scalar
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.model import reference_arm as ref
-from base_reaction_planner.core.path.cycloid import CycloidProfile
+from base_reaction_planner.core.timing.cycloid import CycloidProfile
 from base_reaction_planner.core.problem import PlanningProblem
 
 T = REPORT_DURATION

@@ -15,10 +15,11 @@ import pytest
 from planning_fixtures import (REPORT_START, cost_of, report_plan, report_problem, seven_plan,
                                seven_problem, tracking_error, with_joint, wrench_mismatch)
 
-from base_reaction_planner.core import config, planner
-from base_reaction_planner.core.methods.integral import planner as global_planner
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner
+from base_reaction_planner.core.methods.integral import refinement as global_planner
 from base_reaction_planner.core.model import reference_arm as ref
-from base_reaction_planner.core.cost import COST_CASES, FORCE, MOMENT
+from base_reaction_planner.core.cost import Objective, COST_CASES, FORCE, MOMENT
 from base_reaction_planner.core.errors import InvalidStartState, JointLimitViolation, PlanningError
 from base_reaction_planner.core.problem import PlanningProblem
 
@@ -49,7 +50,7 @@ def test_global_is_the_default_method():
     assert planner.DEFAULT_METHOD == "global"
     assert inspect.signature(planner.plan).parameters["method"].default == "global"
     assert inspect.signature(planner.plan_cases).parameters["method"].default == "global"
-    assert config.defaults()["method"] == "global"
+    assert parameters.defaults()["method"] == "global"
 
 
 @pytest.mark.parametrize("case", COST_CASES)
@@ -103,7 +104,7 @@ def test_more_starts_find_nothing_better(case):
     problem = report_problem()
     weights = _weights(case)
     starts = {m: (report_plan(m, case).time, report_plan(m, case).positions) for m in ("pinv", "local")}
-    more = global_planner.plan_global(problem, weights, case, starts=starts)
+    more = global_planner.plan_global(problem, Objective(case, weights), starts=starts)
     default = report_plan("global", case)
     assert cost_of(more, weights) >= cost_of(default, weights) * (1 - 1e-4)
     assert np.max(np.abs(more.velocities[[0, -1]])) <= 1e-12

@@ -17,9 +17,9 @@ from base_reaction_planner.core.cost import CostWeights
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
 from base_reaction_planner.core.methods.integral import objective
 from base_reaction_planner.core.methods.integral.objective import IntegralProblem
-from base_reaction_planner.core.methods.integral.planner import gauss_nodes
+from base_reaction_planner.core.methods.integral.refinement import gauss_nodes
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
-from base_reaction_planner.core.path.timing import knot_times
+from base_reaction_planner.core.timing.law import knot_times
 
 PROBLEMS = {"report": report_problem, "seven": seven_problem}
 

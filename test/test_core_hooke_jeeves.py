@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from base_reaction_planner.core.methods.hooke_jeeves import hooke_jeeves
+from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
 
 
 class Counted:

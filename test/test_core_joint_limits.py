@@ -1,4 +1,4 @@
-"""Joint limits: the joint_limits.* overrides (MoveIt's layout) and planner.check_limits on every quantity.
+"""Joint limits: the joint_limits.* overrides (MoveIt's layout) and checks.check_limits on every quantity.
 
 What these tests prove:
 
@@ -7,7 +7,7 @@ What these tests prove:
   arms, and refuses unknown fields (jerk too), unknown joints, wrong types,
   non-positive limits and a ``has_*_limits: true`` with no limit anywhere.
 * ``config`` reads the family from a params file and refuses typos there.
-* ``planner.check_limits`` checks both bounds of acceleration and effort (each
+* ``checks.check_limits`` checks both bounds of acceleration and effort (each
   bound has a plan that breaks only it and is refused, and the same plan passes
   once that limit is removed), with joint, quantity, value, unit, limit and time
   in the message; efforts are the plan's own RNEA.
@@ -23,7 +23,9 @@ import pytest
 import yaml
 from planning_fixtures import report_plan, with_joint
 
-from base_reaction_planner.core import config, planner
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner
+from base_reaction_planner.core import checks
 from base_reaction_planner.core.errors import JointLimitViolation
 from base_reaction_planner.core.model import joint_limits
 from base_reaction_planner.core.model import reference_arm as ref
@@ -114,14 +116,14 @@ def test_joint_names_with_dots_are_split_at_the_last_dot():
 
 
 def test_overrides_work_for_a_dh_arm_and_through_config():
-    params = dict(config.defaults(), **jl("joint_4", has_acceleration_limits=True, max_acceleration=9.0,
+    params = dict(parameters.defaults(), **jl("joint_4", has_acceleration_limits=True, max_acceleration=9.0,
                                            has_effort_limits=True, max_effort=80.0))
-    chain = config.build_chain(params)
+    chain = parameters.build_chain(params)
     np.testing.assert_array_equal(chain.acceleration_limits, [INF, INF, INF, 9.0])
     np.testing.assert_array_equal(chain.effort_limits, [INF, INF, INF, 80.0])
-    np.testing.assert_array_equal(chain.velocity_limits, [1e9] * 4)  # the DH arrays
-    with pytest.raises(config.ConfigError, match="no joint 'shoulder'"):
-        config.build_chain(dict(params, **jl("shoulder", max_velocity=1.0)))
+    np.testing.assert_array_equal(chain.velocity_limits, [INF] * 4)  # the DH arrays' 1e9: no limit
+    with pytest.raises(parameters.ConfigError, match="no joint 'shoulder'"):
+        parameters.build_chain(dict(params, **jl("shoulder", max_velocity=1.0)))
 
 
 def test_a_params_file_with_joint_limits_is_read_and_typos_refused(tmp_path):
@@ -130,13 +132,13 @@ def test_a_params_file_with_joint_limits_is_read_and_typos_refused(tmp_path):
     section["joint_limits"] = {"joint_2": {"has_acceleration_limits": True, "max_acceleration": 5.0}}
     path = tmp_path / "p.yaml"
     path.write_text(yaml.safe_dump(tree))
-    params = config.read_params_file(path)
+    params = parameters.read_params_file(path)
     assert params["joint_limits.joint_2.max_acceleration"] == 5.0
-    assert config.build_chain(params).acceleration_limits[1] == 5.0
+    assert parameters.build_chain(params).acceleration_limits[1] == 5.0
     section["joint_limits"]["joint_2"]["max_acceleraton"] = 5.0
     path.write_text(yaml.safe_dump(tree))
-    with pytest.raises(config.ConfigError, match="unknown joint-limits field 'max_acceleraton'"):
-        config.read_params_file(path)
+    with pytest.raises(parameters.ConfigError, match="unknown joint-limits field 'max_acceleraton'"):
+        parameters.read_params_file(path)
 
 
 # --- check_limits: acceleration and effort, both bounds -----------------------------------------
@@ -170,7 +172,7 @@ def test_each_bound_of_acceleration_and_effort_is_checked(fixed_plan, quantity, 
     plan = dataclasses.replace(fixed_plan, problem=dataclasses.replace(fixed_plan.problem, chain=chain),
                                **{field: values})
     with pytest.raises(JointLimitViolation) as info:
-        planner.check_limits(plan)
+        checks.check_limits(plan)
     message = str(info.value)
     first = int(np.argmax(np.abs(values[:, j]) > limit))  # the first sample out of bounds is the one reported
     assert sign * values[first, j] > limit
@@ -178,7 +180,7 @@ def test_each_bound_of_acceleration_and_effort_is_checked(fixed_plan, quantity, 
     assert f"outside [{-limit:.6g}, {limit:.6g}]" in message and "method 'fixed'" in message
     loose = dataclasses.replace(plan, problem=dataclasses.replace(
         plan.problem, chain=with_joint(chain, name, **{attr: 1.01 * high[j]})))
-    assert planner.check_limits(loose) is loose
+    assert checks.check_limits(loose) is loose
 
 
 def test_efforts_checked_are_the_plans_own_and_units_follow_the_joint_type():
@@ -190,12 +192,12 @@ def test_efforts_checked_are_the_plans_own_and_units_follow_the_joint_type():
     doctored = dataclasses.replace(plan, joint_efforts=efforts,
                                    problem=dataclasses.replace(plan.problem, chain=chain))
     with pytest.raises(JointLimitViolation, match=rf"joint_3 to effort 1e\+06 N m at t = {plan.time[57]:.4g} s"):
-        planner.check_limits(doctored)
+        checks.check_limits(doctored)
     prismatic = dataclasses.replace(chain, links=tuple(
         dataclasses.replace(link, joint_type="prismatic") if link.name == "joint_3" else link for link in chain.links))
     doctored = dataclasses.replace(doctored, problem=dataclasses.replace(plan.problem, chain=prismatic))
     with pytest.raises(JointLimitViolation, match=r"joint_3 to effort 1e\+06 N at t"):
-        planner.check_limits(doctored)
+        checks.check_limits(doctored)
 
 
 def test_plan_raises_joint_limits_for_an_acceleration_limit_through_the_planner():

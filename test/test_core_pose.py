@@ -47,19 +47,22 @@ from scipy.spatial.transform import Rotation, Slerp
 from test_core_dynamics import pin_base_reaction, pinocchio_model
 from test_core_urdf import PinocchioArm
 
-from base_reaction_planner.core import config, planner
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner
+from base_reaction_planner.core import checks
 from base_reaction_planner.core.errors import InfeasibleTiming, InvalidRequest, SingularPath
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.model.urdf import chain_from_urdf
-from base_reaction_planner.core.path.cycloid import H_STAR
-from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
+from base_reaction_planner.core.timing.cycloid import H_STAR
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.settings import PlannerSettings
 from base_reaction_planner.core.task import TaskSpace
 
 ROOT = Path(__file__).resolve().parents[1]
 URDF = (ROOT / "config" / "space_arm_7dof.urdf").read_text()
-PARAMS = config.read_params_file(ROOT / "config" / "space_arm_7dof.yaml", overrides={"robot_description": URDF})
-ARM = config.build_chain(PARAMS)
+PARAMS = parameters.read_params_file(ROOT / "config" / "space_arm_7dof.yaml", overrides={"robot_description": URDF})
+ARM = parameters.build_chain(PARAMS)
 ARM_START = np.array(PARAMS["start_positions"])
 TOOL = (0.0, 0.0, 0.15)
 # The space arm with the shoulder yaw locked at 0: six joints, no redundancy left for the pose.
@@ -124,7 +127,7 @@ def quaternion_turned(chain, q0, rotvec) -> np.ndarray:
 
 def arm_problem(offset=(0.0, 0.0, 0.0), turn=(0.0, 0.0, 0.0), chain=ARM, q0=ARM_START, goal=None, **kw):
     """A pose problem on the space arm's defaults: goal = the yaml's (or start + offset), the tool turned by ``turn``."""
-    settings = dataclasses.replace(config.build_settings(PARAMS), **kw.pop("settings", {}))
+    settings = dataclasses.replace(parameters.build_settings(PARAMS), **kw.pop("settings", {}))
     if goal is None:
         goal = kin.forward_kinematics(chain, q0) + np.asarray(offset) if any(offset) else PARAMS["goal"]
     orientation = quaternion_turned(chain, q0, turn) if any(turn) else None
@@ -284,7 +287,7 @@ def test_space_arm_plans_track_the_pose_and_match_pinocchio(move, method):
     plan = arm_plan(move, method)
     assert plan.executable
     check_plan(plan, ARM_TOOL, ARM_PIN.base_reaction)
-    planner.check_limits(plan)
+    checks.check_limits(plan)
 
 
 @pytest.mark.parametrize("move", ["hold", "turn"])
@@ -405,7 +408,7 @@ def test_optimised_timings_plan_the_pose(timing):
     problem = arm_problem(**TURN, settings={"timing": timing})
     plan = planner.plan(problem, "fixed", "force")
     check_plan(plan, ARM_TOOL)
-    planner.check_limits(plan)
+    checks.check_limits(plan)
     if timing == "optimal":
         assert plan.summary.cost_integral <= arm_plan("turn", "fixed").summary.cost_integral
 

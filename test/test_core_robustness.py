@@ -6,7 +6,7 @@
   is a real, tiny motion, planned without a warning.
 * The cycloid's |c| is bounded so that the output grid resolves its
   acceleration pulse; the report's example is not touched by the bound.
-* The error precedence (planner.validate): a request that fails two checks
+* The error precedence (checks.validate): a request that fails two checks
   reports the earlier one.
 * Counterexamples found by hypothesis (test_fuzz_core.py), kept as plain tests.
 """
@@ -23,13 +23,15 @@ from planning_fixtures import (REPORT_DURATION, REPORT_GOAL, REPORT_MAX_ACCELERA
 from plan_oracle import Oracle, motion_of_plan
 
 from base_reaction_planner.core import planner
+from base_reaction_planner.core import checks
 from base_reaction_planner.core.errors import (GoalUnreachable, InfeasibleTiming, InvalidRequest, InvalidStartState,
                                                PlanningError, SingularPath)
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.model.workspace import reach_bound
-from base_reaction_planner.core.path.cycloid import CycloidProfile
-from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
+from base_reaction_planner.core.timing.cycloid import CycloidProfile
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.settings import PlannerSettings
 from base_reaction_planner.core.redundancy import JointSplit, Resolver
 
 ARM = ref.nasa_4dof()
@@ -174,7 +176,7 @@ def test_reach_before_timing():
     with pytest.raises(InfeasibleTiming):
         problem.path()
     with pytest.raises(GoalUnreachable):
-        planner.validate(problem)
+        checks.validate(problem)
     with pytest.raises(GoalUnreachable):
         planner.plan(problem, "fixed", "force")
 

@@ -18,6 +18,7 @@ ROS_PREFIXES = FORBIDDEN_PREFIXES[:-2]
 ALLOWED_THIRD_PARTY = {"numpy", "scipy"}
 LAZY_ALLOWED = {"yaml", "numba"}  # config.read_params_file; model.compiled, optional, on first use
 CORE_DIR = Path(core_package.__file__).parent
+CORE_PACKAGE = core_package.__name__
 
 _PROBE = r"""
 import importlib, json, pkgutil, sys
@@ -54,23 +55,23 @@ def test_the_probe_would_notice_a_forbidden_import():
 
 
 def _imports(tree: ast.Module):
-    """(top-level package, at module level?, line) for every absolute import in a module."""
+    """(module, at module level?, line) for every absolute import in a module."""
     def visit(node, in_function):
         for child in ast.iter_child_nodes(node):
             nested = in_function or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
             if isinstance(child, ast.Import):
                 for alias in child.names:
-                    yield alias.name.split(".")[0], not in_function, child.lineno
+                    yield alias.name, not in_function, child.lineno
             elif isinstance(child, ast.ImportFrom) and child.level == 0 and child.module:
-                yield child.module.split(".")[0], not in_function, child.lineno
+                yield child.module, not in_function, child.lineno
             yield from visit(child, nested)
 
     yield from visit(tree, False)
 
 
 def test_the_static_check_sees_lazy_and_module_level_imports():
-    found = list(_imports(ast.parse("import os\nfrom yaml import safe_load\ndef f():\n    import rclpy\n")))
-    assert found == [("os", True, 1), ("yaml", True, 2), ("rclpy", False, 4)]
+    found = list(_imports(ast.parse("import os.path\nfrom yaml import safe_load\ndef f():\n    import rclpy\n")))
+    assert found == [("os.path", True, 1), ("yaml", True, 2), ("rclpy", False, 4)]
 
 
 def test_core_sources_import_only_stdlib_numpy_scipy():
@@ -80,8 +81,11 @@ def test_core_sources_import_only_stdlib_numpy_scipy():
     problems = []
     for path in sources:
         tree = ast.parse(path.read_text(), filename=str(path))
-        for name, module_level, line in _imports(tree):
-            where = f"{path.relative_to(CORE_DIR)}:{line} imports {name}"
+        for module, module_level, line in _imports(tree):
+            name = module.split(".")[0]
+            where = f"{path.relative_to(CORE_DIR)}:{line} imports {module}"
+            if module == CORE_PACKAGE or module.startswith(CORE_PACKAGE + "."):
+                continue  # the core's own modules; the rest of the package (node, CLI) is not allowed
             if _forbidden(name, ROS_PREFIXES) or name == "matplotlib":
                 problems.append(where)
             elif name in LAZY_ALLOWED:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from base_reaction_planner.core.solvers.qp import solve_qp
-from base_reaction_planner.core.solvers.sqp import EvaluationFailure, SQPOptions, minimise
+from base_reaction_planner.core.solvers.sqp import EvaluationFailure, SQPOptions, solve_sqp
 
 
 def _random_qp(rng, n, k):
@@ -98,7 +98,7 @@ class _Rosenbrock:
 
 
 def test_sqp_finds_the_constrained_optimum_and_its_multiplier():
-    result = minimise(_Rosenbrock(), np.array([-1.2, 1.0]), SQPOptions(max_iterations=200))
+    result = solve_sqp(_Rosenbrock(), np.array([-1.2, 1.0]), SQPOptions(max_iterations=200))
     assert result.converged
     x = result.x
     assert x @ x == pytest.approx(1.5, abs=1e-8)  # on the circle
@@ -120,6 +120,6 @@ def test_sqp_stops_at_an_infeasible_stationary_point():
             f, g, hess, _, _ = super().derivatives(x, None, exact)
             return f, g, hess, self.values(x)[1], (np.arange(2), np.array([[-1.0, 0.0], [1.0, 0.0]]))
 
-    result = minimise(Infeasible(), np.array([0.0, 0.0]))
+    result = solve_sqp(Infeasible(), np.array([0.0, 0.0]))
     assert not result.converged
     assert result.violation > 0.1

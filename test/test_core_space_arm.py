@@ -26,24 +26,26 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from base_reaction_planner.core import config, planner
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner
+from base_reaction_planner.core import checks
 from base_reaction_planner.core.errors import JointLimitViolation
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model.chain import JointLimits
 from base_reaction_planner.core.model.urdf import parse_urdf
-from base_reaction_planner.core.path.cycloid import CycloidProfile
+from base_reaction_planner.core.timing.cycloid import CycloidProfile
 from base_reaction_planner.core.problem import PlanningProblem
 
 ROOT = Path(__file__).resolve().parents[1]
 URDF = (ROOT / "config" / "space_arm_7dof.urdf").read_text()
-PARAMS = config.read_params_file(ROOT / "config" / "space_arm_7dof.yaml", overrides={"robot_description": URDF})
-CHAIN = config.build_chain(PARAMS)
+PARAMS = parameters.read_params_file(ROOT / "config" / "space_arm_7dof.yaml", overrides={"robot_description": URDF})
+CHAIN = parameters.build_chain(PARAMS)
 QUANTITIES = (("velocity", "velocities", "velocity_limits"), ("acceleration", "accelerations", "acceleration_limits"),
               ("effort", "joint_efforts", "effort_limits"))
 
 
 def problem(chain=CHAIN, **settings) -> PlanningProblem:
-    s = dataclasses.replace(config.build_settings(PARAMS), **settings)
+    s = dataclasses.replace(parameters.build_settings(PARAMS), **settings)
     return PlanningProblem(chain, PARAMS["start_positions"], PARAMS["goal"], PARAMS["duration"],
                            PARAMS["max_acceleration"], tuple(PARAMS["robot.redundant_joints"]), s)
 
@@ -155,7 +157,7 @@ def test_without_limits_global_whirls_the_wrist():
     assert use["velocity"][roll] < 1e-3 and use["acceleration"][roll] < 1e-3, use
     limited = dataclasses.replace(free, problem=dataclasses.replace(free.problem, chain=CHAIN))
     with pytest.raises(JointLimitViolation, match="wrist_yaw_joint to velocity|to acceleration"):
-        planner.check_limits(limited)
+        checks.check_limits(limited)
 
 
 @pytest.mark.parametrize("cost", ["force", "moment"])

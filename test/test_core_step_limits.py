@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from base_reaction_planner.core.methods.step_limits import acceleration_bounds
+from base_reaction_planner.core.methods.stepwise.step_limits import acceleration_bounds
 
 DT, BRAKE = 0.1, 0.5
 
@@ -51,8 +51,8 @@ def test_every_limit_holds_inside_the_interval_and_one_breaks_just_outside(seed)
 
 
 def test_no_limits_leave_the_coefficient_free_and_a_lost_cause_gets_one_value():
-    lo, hi = acceleration_bounds(np.zeros(2), np.zeros(2), DT, 1.0, BRAKE, np.full(2, -1e9), np.full(2, 1e9),
-                                 np.full(2, 1e9), np.full(2, 1e9))
+    lo, hi = acceleration_bounds(np.zeros(2), np.zeros(2), DT, 1.0, BRAKE, np.full(2, -np.inf), np.full(2, np.inf),
+                                 np.full(2, np.inf), np.full(2, np.inf))
     assert np.all(np.isneginf(lo)) and np.all(np.isposinf(hi))
     # at the upper position limit, moving out at full speed: no c₁ undoes it within one step
     lo, hi = acceleration_bounds(np.array([1.0]), np.array([1.0]), DT, 1.0, BRAKE, np.array([-1.0]),

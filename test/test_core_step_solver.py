@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from base_reaction_planner.core.methods import stepwise
+from base_reaction_planner.core.methods.stepwise import scheme as stepwise
 from base_reaction_planner.core.cost import FORCE, MOMENT, CostWeights
 from base_reaction_planner.core.planner import plan
-from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.settings import PlannerSettings
 from base_reaction_planner.core.model.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
                                                        nasa_4dof)
 

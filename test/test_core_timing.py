@@ -36,8 +36,9 @@ from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import FORCE
 from base_reaction_planner.core.errors import (GoalUnreachable, InfeasibleTiming, InvalidRequest, JointLimitViolation)
 from base_reaction_planner.core.model import reference_arm as ref
-from base_reaction_planner.core.path.phase_plane_law import PhasePlaneLaw
-from base_reaction_planner.core.timing import barrier, laws
+from base_reaction_planner.core.timing.phase_plane_law import PhasePlaneLaw
+from base_reaction_planner.core.timing import barrier
+from base_reaction_planner.core.timing import optimised_laws as laws
 from base_reaction_planner.core.timing.coefficients import HeldRedundant, SplineRedundant, path_coefficients
 
 DISTANCE = float(np.linalg.norm(REPORT_GOAL - report_problem().start_point))  # ≈ 1.0863 m
@@ -437,7 +438,7 @@ def test_a_failing_timing_solver_falls_back_to_the_cycloid_or_says_what_happened
     def broken(*args, **kwargs):
         raise barrier.SolverFailure("the Newton system is not positive definite")
 
-    monkeypatch.setattr(laws, "minimise", broken)
+    monkeypatch.setattr(laws, "solve_barrier", broken)
     plan = planner.plan(timed("optimal"), "fixed", "force")
     assert any("timing solver failed" in n and "cycloid" in n for n in plan.notes)
     assert plan.summary.cost_integral == pytest.approx(planner.plan(report_problem(), "fixed", "force")

@@ -1,6 +1,6 @@
 """Tests that catch wrong results: each kills a hand-made mutant of the core that the suite once let live.
 
-* ``planner.check_limits`` ignoring a bound: every bound, both sides, is tested;
+* ``checks.check_limits`` ignoring a bound: every bound, both sides, is tested;
 * ``local``'s braking cubic replaced by a linear ramp: ``local`` must end with q̈ = 0 and no wrench;
 * ``report``'s final stop not recorded: its jump list is one jump per step start plus the stop at T;
 * Hooke–Jeeves shrinking by 0.25 instead of the report's 0.5: the exploration steps are checked;
@@ -17,8 +17,9 @@ import pytest
 from planning_fixtures import REPORT_DURATION, report_plan, with_joint
 
 from base_reaction_planner.core import planner
+from base_reaction_planner.core import checks
 from base_reaction_planner.core.errors import JointLimitViolation
-from base_reaction_planner.core.methods.hooke_jeeves import hooke_jeeves
+from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import newton_euler as ne
 from base_reaction_planner.core.cost import COST_CASES
@@ -37,7 +38,7 @@ def _with_limits(plan, joint, **limits):
 def test_check_limits_passes_a_plan_within_every_limit():
     plan = report_plan("fixed", "force")
     inside = _with_limits(plan, "joint_4", lower=2.1, upper=2.5, velocity=0.4)
-    assert planner.check_limits(inside) is inside
+    assert checks.check_limits(inside) is inside
 
 
 @pytest.mark.parametrize("joint, limits, quantity, outside", [
@@ -48,16 +49,16 @@ def test_check_limits_passes_a_plan_within_every_limit():
 def test_check_limits_refuses_each_bound(joint, limits, quantity, outside):
     plan = _with_limits(report_plan("fixed", "force"), joint, **limits)
     with pytest.raises(JointLimitViolation, match=f"takes {joint} to {quantity} ") as info:
-        planner.check_limits(plan)
+        checks.check_limits(plan)
     assert outside(float(re.search(rf"to {quantity} ([-0-9.e+]+) \S+ at", str(info.value)).group(1)))
 
 
 def test_check_limits_refuses_the_negative_side_of_a_velocity_limit():
     plan = report_plan("fixed", "force")
     reversed_ = dataclasses.replace(plan, velocities=-plan.velocities)  # q̇₄ now in [−0.376, 0.152] rad/s
-    assert planner.check_limits(_with_limits(reversed_, "joint_4", velocity=0.4))
+    assert checks.check_limits(_with_limits(reversed_, "joint_4", velocity=0.4))
     with pytest.raises(JointLimitViolation, match=r"joint_4 to velocity -0\.3\d* rad/s at .* outside \[-0\.3, 0\.3\]"):
-        planner.check_limits(_with_limits(reversed_, "joint_4", velocity=0.3))
+        checks.check_limits(_with_limits(reversed_, "joint_4", velocity=0.3))
 
 
 def test_a_plan_below_a_lower_limit_is_never_returned():

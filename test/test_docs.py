@@ -3,7 +3,8 @@
 import re
 from pathlib import Path
 
-from base_reaction_planner.core import config, planner
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import COST_CASES
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -14,7 +15,7 @@ PARAMETER_SECTION = README[README.index("## Parameters"):].split("\n## ", 1)[0]
 def test_every_parameter_is_in_the_readme_table_with_its_default():
     rows = {m.group(1): m.group(2).strip()
             for m in re.finditer(r"^\| `([\w.]+)` \| ([^|]*) \|", PARAMETER_SECTION, re.M)}
-    for spec in config.PARAMETERS:
+    for spec in parameters.PARAMETERS:
         assert spec.name in rows, f"parameter {spec.name} is not in the README's parameter table"
         if isinstance(spec.default, (str, bool, int, float)) and not isinstance(spec.default, list):
             shown = rows[spec.name]
@@ -26,7 +27,7 @@ def test_every_parameter_is_in_the_readme_table_with_its_default():
 def test_no_undeclared_parameter_is_documented():
     documented = set(re.findall(r"^\| `([\w.]+)` \|", PARAMETER_SECTION, re.M))
     assert documented
-    assert documented <= {spec.name for spec in config.PARAMETERS}
+    assert documented <= {spec.name for spec in parameters.PARAMETERS}
 
 
 def test_every_method_and_cost_case_is_described():
@@ -82,7 +83,7 @@ def test_nothing_cites_the_design_folder_outside_the_repository():
 
 
 def test_the_figure_footnote_cites_the_reference_arm_doc():
-    from base_reaction_planner.figures import DEFAULT_FOOTNOTE
+    from base_reaction_planner.cli.figures import DEFAULT_FOOTNOTE
 
     cited = CITED_PATH.findall(DEFAULT_FOOTNOTE)
     assert cited == ["docs/reference-arm.md"], cited

@@ -11,8 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from base_reaction_planner import export
-from base_reaction_planner.core import config, planner, problem as problem_module
+from base_reaction_planner.cli import export
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner, problem as problem_module
+from base_reaction_planner.core.settings import PlannerSettings
 
 TOP_KEYS = {
     "joint_names", "base_frame", "points", "base_wrench", "start_positions", "goal", "duration",
@@ -25,10 +27,10 @@ JUMP_KEYS = {"t", "velocity_before", "velocity_after", "impulse_force", "impulse
 
 
 def _problem(time_step=None):
-    params = config.read_params_file(Path(__file__).resolve().parent.parent / "config" / "nasa_4dof.yaml")
+    params = parameters.read_params_file(Path(__file__).resolve().parent.parent / "config" / "nasa_4dof.yaml")
     return problem_module.PlanningProblem(
-        config.build_chain(params), params["start_positions"], params["goal"], params["duration"],
-        params["max_acceleration"], tuple(params["robot.redundant_joints"]), config.build_settings(params, time_step))
+        parameters.build_chain(params), params["start_positions"], params["goal"], params["duration"],
+        params["max_acceleration"], tuple(params["robot.redundant_joints"]), parameters.build_settings(params, time_step))
 
 
 @pytest.fixture(scope="module")
@@ -196,7 +198,7 @@ def test_csv_prismatic_joint_units(tmp_path):
     start = np.ravel(start)
     prob = problem_module.PlanningProblem(chain, q0, start + [0.05, -0.05, 0.05], 1.0, 2.0,
                                           tuple(chain.joint_names[:4]),
-                                          problem_module.PlannerSettings(sample_period=0.05))
+                                          PlannerSettings(sample_period=0.05))
     plan = planner.plan(prob, "fixed", "force")
     header, table = _read_csv(export.write_csv(plan, tmp_path / "seven.csv"))
     assert "q_joint_4[m]" in header and "qd_joint_4[m/s]" in header and "qdd_joint_4[m/s^2]" in header
@@ -218,8 +220,8 @@ def test_a_pose_plan_exports_its_task_and_the_tool_orientations(tmp_path):
     start = kin.end_effector_pose(chain, q0)
     goal = Rotation.from_rotvec([0.0, 0.2, 0.1]) * Rotation.from_matrix(start[:3, :3])
     prob = problem_module.PlanningProblem(chain, q0, start[:3, 3] + [0.05, -0.05, 0.05], 1.0, 2.0,
-                                          ("joint_2",), problem_module.PlannerSettings(sample_period=0.05),
-                                          task="pose", goal_orientation=goal.as_quat())
+                                          ("joint_2",), PlannerSettings(sample_period=0.05),
+                                          task="pose", goal_orientation=goal.as_quat(), max_angular_acceleration=2.0)
     plan = planner.plan(prob, "fixed", "force")
     data = export.plan_to_dict(plan)
     assert data["task"] == "pose" and data["max_angular_acceleration"] == prob.max_angular_acceleration

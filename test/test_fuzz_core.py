@@ -36,7 +36,8 @@ from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import reference_arm as ref
 from base_reaction_planner.core.model.vectors import norm
 from base_reaction_planner.core.model.workspace import reach_bound
-from base_reaction_planner.core.problem import PlannerSettings, PlanningProblem
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.settings import PlannerSettings
 
 FUZZ = settings(derandomize=True, database=None, deadline=None, print_blob=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])

@@ -28,11 +28,11 @@ from hypothesis import strategies as st
 from plan_oracle import Motion, Oracle
 from ros_helpers import PARAMS_FILE, RosRig, trajectory_arrays, wrench_arrays
 
-from base_reaction_planner.core import config
+from base_reaction_planner import parameters
 from base_reaction_planner.core.model.kinematics import forward_kinematics
 
-PARAMS = config.read_params_file(PARAMS_FILE)
-CHAIN = config.build_chain(PARAMS)
+PARAMS = parameters.read_params_file(PARAMS_FILE)
+CHAIN = parameters.build_chain(PARAMS)
 ORACLE = Oracle("nasa_4dof", CHAIN)
 Q0 = np.array(PARAMS["start_positions"])
 START_POINT = forward_kinematics(CHAIN, Q0)

@@ -60,20 +60,27 @@ def rig():
         yield r
 
 
+SHARED_OVERRIDES = {
+    'wrench_publish_mode': 'burst',
+    # the report arm has no joint limits; joint_4 gets wide ones (never reached) so a start can lie outside them
+    'joint_limits.joint_4.has_position_limits': True,
+    'joint_limits.joint_4.min_position': -6.5,
+    'joint_limits.joint_4.max_position': 6.5,
+}
+
+
 @pytest.fixture(scope='module')
 def params():
-    """The parameters of the shared planner: the params file, burst publishing."""
-    from base_reaction_planner.core import config
+    """The parameters of the shared planner: the params file, burst publishing, joint_4's position limits."""
+    from base_reaction_planner import parameters
 
-    values = config.read_params_file(PARAMS_FILE)
-    values['wrench_publish_mode'] = 'burst'
-    return values
+    return dict(parameters.read_params_file(PARAMS_FILE), **SHARED_OVERRIDES)
 
 
 @pytest.fixture(scope='module')
 def planner(rig):
-    """A planner node loaded from config/nasa_4dof.yaml, publishing in burst mode."""
-    return rig.start_planner({'wrench_publish_mode': 'burst'})
+    """A planner node loaded from config/nasa_4dof.yaml, publishing in burst mode, joint_4's limits set."""
+    return rig.start_planner(dict(SHARED_OVERRIDES))
 
 
 def _subscribe(rig, planner, depth=1000):
@@ -184,12 +191,12 @@ def test_explicit_request_equals_the_core(planner, params, method, cost, fields)
 
 @pytest.mark.parametrize('method', ['fixed', 'local', 'global'])
 def test_trajectory_follows_the_controller_rules(planner, params, method):
-    from base_reaction_planner.core import config
+    from base_reaction_planner import parameters
 
     response = planner.call(method=method, cost='force')
     assert response.success and response.executable, response.message
     check_controller_rules(response, params['start_positions'], params['robot.joint_names'],
-                           config.build_chain(params).base_frame, params['duration'])
+                           parameters.build_chain(params).base_frame, params['duration'])
     assert 'executable' in response.message
 
 
@@ -361,10 +368,10 @@ def test_start_from_joint_states_matched_by_name(rig, params, srv):
 
 def _through_the_shoulder(params):
     """A goal whose straight line from FK(start) passes through the shoulder (arm folded: J_n singular)."""
-    from base_reaction_planner.core import config
+    from base_reaction_planner import parameters
     from base_reaction_planner.core.model.kinematics import forward_kinematics
 
-    chain = config.build_chain(params)
+    chain = parameters.build_chain(params)
     start = forward_kinematics(chain, np.array(params['start_positions']))
     shoulder = np.array(params['robot.base_xyz'])
     return tuple(2.0 * shoulder - start)
@@ -449,10 +456,10 @@ def test_goal_at_the_report_start_point_is_planned_by_every_method(planner, para
 
 @pytest.mark.parametrize('method', ['global', 'local', 'report', 'fixed', 'pinv'])
 def test_goal_at_the_start_is_the_at_rest_plan_for_every_method(planner, params, method):
-    from base_reaction_planner.core import config
+    from base_reaction_planner import parameters
     from base_reaction_planner.core.model.kinematics import forward_kinematics
 
-    start = forward_kinematics(config.build_chain(params), np.array(params['start_positions']))
+    start = forward_kinematics(parameters.build_chain(params), np.array(params['start_positions']))
     response = planner.call(goal=tuple(start), method=method)
     assert response.success and response.executable, response.message
     assert 'zero-length motion' in response.message
@@ -552,7 +559,7 @@ def test_concurrent_requests_from_several_clients(rig, planner, params, srv):
 
 def test_console_script_serves_and_stops_cleanly_on_sigint(rig, srv):
     script = Path(sys.executable).with_name('planner_node')
-    command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.planner_node']
+    command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.ros.node']
     namespace = unique_namespace('brp_proc')
     env = dict(os.environ)
     assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'

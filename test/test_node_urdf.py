@@ -27,12 +27,12 @@ import pytest
 import yaml
 from ros_helpers import TIMEOUT, RosRig, assert_response_matches_plan, core_plan, trajectory_arrays, wait_for
 
-from base_reaction_planner.core import config
+from base_reaction_planner import parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 ARM_PARAMS = ROOT / "config" / "space_arm_7dof.yaml"
 ARM_URDF = (ROOT / "config" / "space_arm_7dof.urdf").read_text()
-NODE = config.NODE_NAME
+NODE = parameters.NODE_NAME
 JOINTS = ["shoulder_roll_joint", "shoulder_yaw_joint", "shoulder_pitch_joint", "elbow_pitch_joint",
           "wrist_pitch_joint", "wrist_yaw_joint", "wrist_roll_joint"]
 
@@ -110,7 +110,7 @@ def test_a_pose_request_turns_the_tool_of_the_space_arm(arm):
 
     planner, _ = arm
     params = planner.node.parameters_snapshot()
-    chain = config.build_chain(params)
+    chain = parameters.build_chain(params)
     start = kin.end_effector_pose(chain, np.array(params["start_positions"]))
     goal = (Rotation.from_rotvec([0.0, 0.0, 0.3]) * Rotation.from_matrix(start[:3, :3])).as_quat()
     response = planner.call(method="fixed", cost="force", task="pose", goal_orientation=Quaternion(
@@ -119,7 +119,7 @@ def test_a_pose_request_turns_the_tool_of_the_space_arm(arm):
     assert "task pose: the tool turns 0.3 rad" in response.message
     problem = PlanningProblem(chain, params["start_positions"], params["goal"], params["duration"],
                               params["max_acceleration"], tuple(params["robot.redundant_joints"]),
-                              config.build_settings(params), task="pose", goal_orientation=goal,
+                              parameters.build_settings(params), task="pose", goal_orientation=goal,
                               max_angular_acceleration=params["max_angular_acceleration"])
     plan = core_planner.plan(problem, "fixed", "force")
     assert_response_matches_plan(response, plan, plan)
@@ -173,7 +173,7 @@ def test_joint_limits_are_declared_for_every_joint_of_the_chain(arm):
             assert node.has_parameter(f"joint_limits.{joint}.{field}"), (joint, field)
     assert node.get_parameter("joint_limits.wrist_roll_joint.max_acceleration").value == 3.0
     assert node.get_parameter("joint_limits.wrist_roll_joint.max_velocity").value is None  # unset: the URDF's
-    chain = config.build_chain(node.parameters_snapshot())
+    chain = parameters.build_chain(node.parameters_snapshot())
     np.testing.assert_array_equal(chain.acceleration_limits, [1.5, 1.5, 1.5, 1.5, 2.0, 2.0, 3.0])
     np.testing.assert_array_equal(chain.velocity_limits, [0.5, 0.5, 0.5, 0.5, 0.8, 0.8, 1.0])
 
@@ -197,11 +197,11 @@ def test_an_acceleration_limit_set_at_run_time_is_used_and_removed(arm):
     assert all(r.successful for r in results), [r.reason for r in results]
     wait_for(lambda: planner.node.has_parameter(name), what="the unset parameter declared again")
     assert planner.node.get_parameter(name).value is None
-    chain = config.build_chain(planner.node.parameters_snapshot())
+    chain = parameters.build_chain(planner.node.parameters_snapshot())
     assert chain.acceleration_limits[2] == np.inf
     results = _set(client, **{name.replace(".", "__"): 1.5, flag.replace(".", "__"): True})  # settable again
     assert all(r.successful for r in results), [r.reason for r in results]
-    assert config.build_chain(planner.node.parameters_snapshot()).acceleration_limits[2] == 1.5
+    assert parameters.build_chain(planner.node.parameters_snapshot()).acceleration_limits[2] == 1.5
 
 
 def test_a_bad_joint_limit_at_run_time_is_refused(arm):
@@ -275,8 +275,8 @@ def test_a_good_robot_description_change_is_used(arm):
 def test_a_bad_start_is_refused_with_the_reason(ros_context, overrides, pattern):
     from rclpy.parameter import Parameter
 
-    from base_reaction_planner.planner_node import PlannerNode
+    from base_reaction_planner.ros.node import PlannerNode
 
-    with pytest.raises(config.ConfigError, match=pattern):
+    with pytest.raises(parameters.ConfigError, match=pattern):
         PlannerNode(context=ros_context, cli_args=["--ros-args", "--params-file", str(ARM_PARAMS)],
                     parameter_overrides=[Parameter(k, value=v) for k, v in overrides.items()])

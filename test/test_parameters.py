@@ -17,9 +17,10 @@ import yaml
 
 from ros_helpers import PARAMS_FILE, TIMEOUT, RosRig, assert_response_matches_plan, core_plan, wait_for
 
-from base_reaction_planner.core import config, planner as core_planner
+from base_reaction_planner import parameters
+from base_reaction_planner.core import planner as core_planner
 
-NODE = config.NODE_NAME
+NODE = parameters.NODE_NAME
 
 
 class _RosLoader(yaml.SafeLoader):
@@ -71,13 +72,13 @@ def _same(a, b):
 
 
 def test_every_key_of_the_file_is_a_parameter_and_every_parameter_is_in_the_file(file_values):
-    declared = {spec.name for spec in config.PARAMETERS}
+    declared = {spec.name for spec in parameters.PARAMETERS}
     assert set(file_values) - declared == set(), 'keys in the file that no parameter declares'
     assert declared - set(file_values) == set(), 'parameters the file does not set'
 
 
 def test_read_params_file_agrees_with_the_yaml(file_values):
-    params = config.read_params_file(PARAMS_FILE)
+    params = parameters.read_params_file(PARAMS_FILE)
     for name, value in file_values.items():
         assert _same(params[name], value), (name, params[name], value)
 
@@ -85,11 +86,11 @@ def test_read_params_file_agrees_with_the_yaml(file_values):
 def test_node_loads_the_file_every_parameter_declared_and_equal(ros_context, file_values):
     from rcl_interfaces.msg import ParameterType
 
-    from base_reaction_planner.planner_node import PlannerNode
+    from base_reaction_planner.ros.node import PlannerNode
 
     node = PlannerNode(context=ros_context, cli_args=['--ros-args', '--params-file', str(PARAMS_FILE)])
     try:
-        for spec in config.PARAMETERS:
+        for spec in parameters.PARAMETERS:
             assert node.has_parameter(spec.name), spec.name
             value = node.get_parameter(spec.name).value
             assert _same(value, file_values[spec.name]), (spec.name, value)
@@ -104,7 +105,7 @@ def test_node_loads_the_file_every_parameter_declared_and_equal(ros_context, fil
                 assert (r.from_value, r.to_value) == (spec.low, spec.high), spec.name
             for choice in spec.choices if spec.name != 'method' else core_planner.METHODS:
                 assert choice in d.additional_constraints, (spec.name, d.additional_constraints)
-        assert node.parameters_snapshot() == config.read_params_file(PARAMS_FILE)
+        assert node.parameters_snapshot() == parameters.read_params_file(PARAMS_FILE)
     finally:
         node.destroy_node()
 
@@ -114,7 +115,7 @@ def test_params_file_from_the_process_arguments(tmp_path):
     import rclpy
     from rclpy.context import Context
 
-    from base_reaction_planner.planner_node import PlannerNode
+    from base_reaction_planner.ros.node import PlannerNode
 
     path = _write_params(tmp_path, lambda p: p.update(duration=3.5, cost='moment'))
     context = Context()
@@ -133,27 +134,27 @@ def test_params_file_from_the_process_arguments(tmp_path):
 
 
 def test_unknown_key_is_refused_by_the_reader_and_the_node(tmp_path, ros_context):
-    from base_reaction_planner.planner_node import PlannerNode
+    from base_reaction_planner.ros.node import PlannerNode
 
     path = _write_params(tmp_path, lambda p: p['robot'].update(dh_typo=[0.0, 1.0, 0.0, 1.0]))
-    with pytest.raises(config.ConfigError, match="unknown parameter 'robot.dh_typo'"):
-        config.read_params_file(path)
-    with pytest.raises(config.ConfigError, match=r'unknown parameter\(s\) robot.dh_typo'):
+    with pytest.raises(parameters.ConfigError, match="unknown parameter 'robot.dh_typo'"):
+        parameters.read_params_file(path)
+    with pytest.raises(parameters.ConfigError, match=r'unknown parameter\(s\) robot.dh_typo'):
         PlannerNode(context=ros_context, cli_args=['--ros-args', '--params-file', str(path)])
 
 
 def test_unknown_override_is_refused(ros_context):
     from rclpy.parameter import Parameter
 
-    from base_reaction_planner.planner_node import PlannerNode
+    from base_reaction_planner.ros.node import PlannerNode
 
-    with pytest.raises(config.ConfigError, match='max_accel'):
+    with pytest.raises(parameters.ConfigError, match='max_accel'):
         PlannerNode(context=ros_context, parameter_overrides=[Parameter('max_accel', value=2.0)])
 
 
 def test_standard_ros_parameters_in_the_file_are_accepted(tmp_path, ros_context):
     """use_sim_time is declared by every rclpy node: not an unknown key."""
-    from base_reaction_planner.planner_node import PlannerNode
+    from base_reaction_planner.ros.node import PlannerNode
 
     path = _write_params(tmp_path, lambda p: p.update(use_sim_time=False))
     node = PlannerNode(context=ros_context, cli_args=['--ros-args', '--params-file', str(path)])
@@ -171,17 +172,17 @@ def test_standard_ros_parameters_in_the_file_are_accepted(tmp_path, ros_context)
     (lambda p: p['robot'].update(position_upper=[3.0, 3.0, 3.0, 2.0]), 'joint_4 = 2.164 is outside its limits'),
 ])
 def test_an_inconsistent_file_is_refused_with_the_reason(tmp_path, ros_context, edit, pattern):
-    from base_reaction_planner.planner_node import PlannerNode
+    from base_reaction_planner.ros.node import PlannerNode
 
     path = _write_params(tmp_path, edit)
-    with pytest.raises(config.ConfigError, match=pattern):
+    with pytest.raises(parameters.ConfigError, match=pattern):
         PlannerNode(context=ros_context, cli_args=['--ros-args', '--params-file', str(path)])
 
 
 def test_console_script_refuses_an_unknown_key(tmp_path):
     path = _write_params(tmp_path, lambda p: p.update(max_accel=2.0))
     script = Path(sys.executable).with_name('planner_node')
-    command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.planner_node']
+    command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.ros.node']
     env = dict(os.environ)
     assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
     done = subprocess.run([*command, '--ros-args', '--params-file', str(path)], env=env,

@@ -1,4 +1,4 @@
-"""base_reaction_planner.ros_conversions without DDS: request → problem, Plan → messages."""
+"""base_reaction_planner.ros.conversions without DDS: request → problem, Plan → messages."""
 
 from __future__ import annotations
 
@@ -10,9 +10,16 @@ import pytest
 
 from ros_helpers import PARAMS_FILE, make_request, stamps_ns, times_ns
 
-from base_reaction_planner import ros_conversions as conv
-from base_reaction_planner.core import config, errors, planner
+from base_reaction_planner.ros import conversions as conv
+from base_reaction_planner import parameters
+from base_reaction_planner.core import errors, planner
 from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.planner import PlanResult
+
+
+def configured(params: dict):
+    """The node's configuration of a parameter dict (the arm built once, the defaults checked)."""
+    return parameters.Configuration.from_parameters(params).check_defaults()
 
 
 @pytest.fixture(scope='module')
@@ -24,15 +31,15 @@ def srv():
 
 @pytest.fixture(scope='module')
 def params():
-    return config.read_params_file(PARAMS_FILE)
+    return parameters.read_params_file(PARAMS_FILE)
 
 
 @pytest.fixture(scope='module')
 def problem(params):
     return PlanningProblem(
-        config.build_chain(params), np.array(params['start_positions']), np.array(params['goal']),
+        parameters.build_chain(params), np.array(params['start_positions']), np.array(params['goal']),
         params['duration'], params['max_acceleration'], tuple(params['robot.redundant_joints']),
-        config.build_settings(params))
+        parameters.build_settings(params))
 
 
 @pytest.fixture(scope='module')
@@ -102,14 +109,14 @@ def test_fill_error_messages(srv):
 
 
 def test_empty_request_takes_every_value_from_the_parameters(params):
-    resolved = conv.resolve_request(make_request(), params)
+    resolved = conv.resolve_request(make_request(), configured(params))
     p = resolved.problem
     assert resolved.method == params['method'] and resolved.cost == params['cost']
     assert resolved.start_source == 'parameter'
     assert p.start_positions.tolist() == params['start_positions']
     assert p.goal.tolist() == params['goal']
     assert p.duration == params['duration'] and p.max_acceleration == params['max_acceleration']
-    assert p.settings == config.build_settings(params)
+    assert p.settings == parameters.build_settings(params)
     assert p.redundant_joints == tuple(params['robot.redundant_joints'])
     assert p.chain.joint_names == params['robot.joint_names']
 
@@ -117,7 +124,7 @@ def test_empty_request_takes_every_value_from_the_parameters(params):
 def test_request_fields_override_the_parameters(params):
     request = make_request(start_positions=[0.1, 0.2, 0.3, 0.4], goal=(1.0, 0.5, 0.25), duration=3.0,
                            max_acceleration=1.25, time_step=0.05, cost='moment', method='pinv')
-    resolved = conv.resolve_request(request, params)
+    resolved = conv.resolve_request(request, configured(params))
     p = resolved.problem
     assert resolved.start_source == 'request'
     assert (resolved.method, resolved.cost) == ('pinv', 'moment')
@@ -128,15 +135,15 @@ def test_request_fields_override_the_parameters(params):
 
 def test_the_method_follows_the_core_method_list(params):
     for method in planner.METHODS:
-        assert conv.resolve_request(make_request(method=method), params).method == method
+        assert conv.resolve_request(make_request(method=method), configured(params)).method == method
     with pytest.raises(errors.InvalidRequest, match="unknown method 'bogus'") as info:
-        conv.resolve_request(make_request(method='bogus'), params)
+        conv.resolve_request(make_request(method='bogus'), configured(params))
     assert all(m in str(info.value) for m in planner.METHODS)
 
 
 def test_unknown_cost(params):
     with pytest.raises(errors.InvalidRequest, match="unknown cost 'torque'; known costs: force, moment, combined"):
-        conv.resolve_request(make_request(cost='torque'), params)
+        conv.resolve_request(make_request(cost='torque'), configured(params))
 
 
 @pytest.mark.parametrize('fields, pattern', [
@@ -153,24 +160,26 @@ def test_unknown_cost(params):
 ])
 def test_bad_fields_are_invalid_requests(params, fields, pattern):
     with pytest.raises(errors.InvalidRequest, match=pattern):
-        conv.resolve_request(make_request(**fields), params)
+        conv.resolve_request(make_request(**fields), configured(params))
 
 
 def test_start_outside_the_limits_is_an_invalid_start_state(params):
+    limited = dict(params, **{'joint_limits.joint_2.has_position_limits': True,
+                              'joint_limits.joint_2.min_position': -3.0, 'joint_limits.joint_2.max_position': 3.0})
     with pytest.raises(errors.InvalidStartState, match='joint_2 = 3e.09 is outside its limits'):
-        conv.resolve_request(make_request(start_positions=[0.0, 3e9, 0.0, 0.0]), params)
+        conv.resolve_request(make_request(start_positions=[0.0, 3e9, 0.0, 0.0]), configured(limited))
 
 
 def test_joint_states_matched_by_name_extras_ignored(params):
     state = _joint_state(['gripper', 'joint_4', 'joint_2', 'joint_1', 'joint_3'], [9.0, 0.4, 0.2, 0.1, 0.3])
-    resolved = conv.resolve_request(make_request(), params, state)
+    resolved = conv.resolve_request(make_request(), configured(params), state)
     assert resolved.start_source == 'joint_states'
     assert resolved.problem.start_positions.tolist() == [0.1, 0.2, 0.3, 0.4]
 
 
 def test_request_start_wins_over_joint_states(params):
     state = _joint_state(['joint_1', 'joint_2', 'joint_3', 'joint_4'], [0.1, 0.2, 0.3, 0.4])
-    resolved = conv.resolve_request(make_request(start_positions=params['start_positions']), params, state)
+    resolved = conv.resolve_request(make_request(start_positions=params['start_positions']), configured(params), state)
     assert resolved.start_source == 'request'
     assert resolved.problem.start_positions.tolist() == params['start_positions']
 
@@ -178,18 +187,18 @@ def test_request_start_wins_over_joint_states(params):
 def test_joint_states_missing_a_joint(params):
     state = _joint_state(['joint_1', 'joint_2', 'wrist'], [0.1, 0.2, 0.3])
     with pytest.raises(errors.InvalidStartState, match=r'lacks joint_3, joint_4 \(it names joint_1, joint_2, wrist'):
-        conv.resolve_request(make_request(), params, state)
+        conv.resolve_request(make_request(), configured(params), state)
 
 
 def test_joint_states_with_unequal_names_and_positions(params):
     state = _joint_state(['joint_1', 'joint_2', 'joint_3', 'joint_4'], [0.1, 0.2])
     with pytest.raises(errors.InvalidStartState, match='4 names but 2 positions'):
-        conv.resolve_request(make_request(), params, state)
+        conv.resolve_request(make_request(), configured(params), state)
 
 
 def test_zero_goal_means_the_goal_parameter(params):
-    assert conv.resolve_request(make_request(goal=(0.0, 0.0, 0.0)), params).problem.goal.tolist() == params['goal']
-    assert conv.resolve_request(make_request(goal=(0.0, 0.0, 0.1)), params).problem.goal.tolist() == [0, 0, 0.1]
+    assert conv.resolve_request(make_request(goal=(0.0, 0.0, 0.0)), configured(params)).problem.goal.tolist() == params['goal']
+    assert conv.resolve_request(make_request(goal=(0.0, 0.0, 0.1)), configured(params)).problem.goal.tolist() == [0, 0, 0.1]
 
 
 # ------------------------------------------------------------ messages
@@ -225,9 +234,9 @@ def test_efforts_are_the_plans_rnea_and_can_be_left_out(plan, params):
     from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
     for setting in (True, False):
-        resolved = conv.resolve_request(make_request(), dict(params, trajectory_efforts=setting))
+        resolved = conv.resolve_request(make_request(), configured(dict(params, trajectory_efforts=setting)))
         assert resolved.trajectory_efforts is setting
-        response = conv.fill_response(PlanPointToPoint.Response(), resolved, plan, plan, 0.1)
+        response = conv.fill_response(PlanPointToPoint.Response(), resolved, PlanResult(plan, plan, '', 0.1))
         assert [len(p.effort) for p in response.trajectory.points] == [4 if setting else 0] * len(plan.time)
 
 
@@ -291,20 +300,20 @@ def test_base_wrenches_one_per_point(plan):
 
 
 def test_fill_response(srv, plan, params):
-    resolved = conv.resolve_request(make_request(method='fixed', cost='force'), params)
-    res = conv.fill_response(srv.Response(), resolved, plan, plan, 0.25)
+    resolved = conv.resolve_request(make_request(method='fixed', cost='force'), configured(params))
+    res = conv.fill_response(srv.Response(), resolved, PlanResult(plan, plan, '', 0.25))
     assert res.success and res.error_code == srv.Response.SUCCESS and res.executable
     assert res.peak_force == plan.summary.peak_force and res.rms_moment == plan.summary.rms_moment
     assert res.cost_integral == res.baseline_cost_integral == plan.summary.cost_integral
     assert res.planning_time == 0.25
     assert res.message.startswith('method fixed, cost force, start from parameter: 201 points over 2 s')
     assert res.message.endswith('executable')
-    res = conv.fill_response(srv.Response(), resolved, plan, None, 0.25, 'fixed hits joint_2 limit')
+    res = conv.fill_response(srv.Response(), resolved, PlanResult(plan, None, 'fixed hits joint_2 limit', 0.25))
     assert math.isnan(res.baseline_peak_force) and math.isnan(res.baseline_cost_integral)
     assert 'baseline (fixed) failed: fixed hits joint_2 limit' in res.message
     moving = plan.velocities.copy()
     moving[-1, 1] = 1e-3
-    res = conv.fill_response(srv.Response(), resolved, dataclasses.replace(plan, velocities=moving), plan, 0.1)
+    res = conv.fill_response(srv.Response(), resolved, PlanResult(dataclasses.replace(plan, velocities=moving), plan, '', 0.1))
     assert res.success and not res.executable
     assert 'NOT EXECUTABLE: the last point is not at rest: velocity of joint_2 is 0.001' in res.message
 
@@ -315,15 +324,15 @@ def test_fill_response(srv, plan, params):
 def test_empty_request_takes_each_default_from_its_own_parameter(params):
     """duration, max_acceleration and time_step default to 2, 2 and 0.1: give them values that differ."""
     distinct = dict(params, duration=3.25, max_acceleration=1.75, time_step=0.125, cost='moment', method='pinv')
-    resolved = conv.resolve_request(make_request(), distinct)
+    resolved = conv.resolve_request(make_request(), configured(distinct))
     p = resolved.problem
     assert (p.duration, p.max_acceleration, p.settings.time_step) == (3.25, 1.75, 0.125)
     assert (resolved.method, resolved.cost) == ('pinv', 'moment')
-    one = conv.resolve_request(make_request(duration=2.5), distinct).problem
+    one = conv.resolve_request(make_request(duration=2.5), configured(distinct)).problem
     assert (one.duration, one.max_acceleration, one.settings.time_step) == (2.5, 1.75, 0.125)
-    one = conv.resolve_request(make_request(max_acceleration=4.5), distinct).problem
+    one = conv.resolve_request(make_request(max_acceleration=4.5), configured(distinct)).problem
     assert (one.duration, one.max_acceleration, one.settings.time_step) == (3.25, 4.5, 0.125)
-    one = conv.resolve_request(make_request(time_step=0.2), distinct).problem
+    one = conv.resolve_request(make_request(time_step=0.2), configured(distinct)).problem
     assert (one.duration, one.max_acceleration, one.settings.time_step) == (3.25, 1.75, 0.2)
 
 
@@ -331,8 +340,8 @@ def test_fill_response_takes_the_baseline_figures_from_the_baseline(srv, problem
     plan = planner.plan(problem, 'pinv', 'force')
     baseline = planner.plan(problem, 'fixed', 'force')
     assert plan.summary.peak_force != baseline.summary.peak_force
-    resolved = conv.resolve_request(make_request(method='pinv', cost='force'), params)
-    res = conv.fill_response(srv.Response(), resolved, plan, baseline, 0.5)
+    resolved = conv.resolve_request(make_request(method='pinv', cost='force'), configured(params))
+    res = conv.fill_response(srv.Response(), resolved, PlanResult(plan, baseline, '', 0.5))
     assert (res.peak_force, res.peak_moment, res.cost_integral) == (
         plan.summary.peak_force, plan.summary.peak_moment, plan.summary.cost_integral)
     assert (res.baseline_peak_force, res.baseline_peak_moment, res.baseline_cost_integral) == (
@@ -356,7 +365,7 @@ def test_time_from_start_on_a_grid_that_does_not_end_at_a_round_number(problem):
 def test_joint_states_with_a_nan_position_is_an_invalid_start_state(params):
     state = _joint_state(['joint_1', 'joint_2', 'joint_3', 'joint_4'], [0.1, math.nan, 0.3, 0.4])
     with pytest.raises(errors.InvalidStartState, match='non-finite'):
-        conv.resolve_request(make_request(), params, state)
+        conv.resolve_request(make_request(), configured(params), state)
 
 
 # ------------------------------------------------------------ task pose
@@ -365,7 +374,7 @@ def test_joint_states_with_a_nan_position_is_an_invalid_start_state(params):
 @pytest.fixture(scope='module')
 def arm_params():
     root = PARAMS_FILE.parent.parent / 'config'
-    return config.read_params_file(root / 'space_arm_7dof.yaml',
+    return parameters.read_params_file(root / 'space_arm_7dof.yaml',
                                    overrides={'robot_description': (root / 'space_arm_7dof.urdf').read_text()})
 
 
@@ -378,22 +387,22 @@ def _quaternion(x, y, z, w):
 def test_a_pose_request_becomes_a_pose_problem(arm_params):
     q = np.array([0.1, -0.2, 0.3, 0.927])  # norm 0.99966: within the tolerance, normalised
     resolved = conv.resolve_request(make_request(task='pose', goal_orientation=_quaternion(*q),
-                                                 max_angular_acceleration=0.7), arm_params)
+                                                 max_angular_acceleration=0.7), configured(arm_params))
     problem = resolved.problem
     assert problem.task == 'pose' and problem.max_angular_acceleration == 0.7
     np.testing.assert_allclose(problem.goal_orientation, q / np.linalg.norm(q), rtol=0, atol=1e-15)
-    held = conv.resolve_request(make_request(task='pose', goal_orientation=_quaternion(0, 0, 0, 0)), arm_params)
+    held = conv.resolve_request(make_request(task='pose', goal_orientation=_quaternion(0, 0, 0, 0)), configured(arm_params))
     assert held.problem.goal_orientation is None  # all zeros: hold the start orientation
     assert held.problem.max_angular_acceleration == arm_params['max_angular_acceleration']  # 0: the parameter
     # the message default (identity) is an orientation like any other
-    identity = conv.resolve_request(make_request(task='pose'), arm_params)
+    identity = conv.resolve_request(make_request(task='pose'), configured(arm_params))
     np.testing.assert_array_equal(identity.problem.goal_orientation, [0.0, 0.0, 0.0, 1.0])
 
 
 def test_the_task_parameter_applies_when_the_request_gives_none(arm_params):
     as_pose = dict(arm_params, task='pose')
-    assert conv.resolve_request(make_request(goal_orientation=_quaternion(0, 0, 0, 0)), as_pose).problem.task == 'pose'
-    assert conv.resolve_request(make_request(), arm_params).problem.task == 'position'
+    assert conv.resolve_request(make_request(goal_orientation=_quaternion(0, 0, 0, 0)), configured(as_pose)).problem.task == 'pose'
+    assert conv.resolve_request(make_request(), configured(arm_params)).problem.task == 'position'
 
 
 @pytest.mark.parametrize('fields, match', [
@@ -407,26 +416,26 @@ def test_bad_pose_fields_are_invalid_requests(arm_params, srv, fields, match):
     if 'goal_orientation' in fields:
         fields['goal_orientation'] = _quaternion(*fields['goal_orientation'])
     with pytest.raises(errors.InvalidRequest, match=match) as err:
-        conv.resolve_request(make_request(**fields), arm_params)
+        conv.resolve_request(make_request(**fields), configured(arm_params))
     assert conv.error_code(err.value, srv.Response) == srv.Response.INVALID_REQUEST
 
 
 def test_a_position_request_may_carry_the_default_orientation(arm_params):
     for q in ((0, 0, 0, 0), (0, 0, 0, 1)):
-        resolved = conv.resolve_request(make_request(task='position', goal_orientation=_quaternion(*q)), arm_params)
+        resolved = conv.resolve_request(make_request(task='position', goal_orientation=_quaternion(*q)), configured(arm_params))
         assert resolved.problem.goal_orientation is None
 
 
 def test_pose_on_the_four_joint_arm_is_an_invalid_request(params, srv):
     with pytest.raises(errors.InvalidRequest, match='at least 6 joints') as err:
-        conv.resolve_request(make_request(task='pose'), params)
+        conv.resolve_request(make_request(task='pose'), configured(params))
     assert conv.error_code(err.value, srv.Response) == srv.Response.INVALID_REQUEST
 
 
 def test_a_pose_response_says_what_the_tool_did(arm_params, srv):
     turn = conv.resolve_request(make_request(task='pose', method='fixed', cost='force',
-                                             goal_orientation=_quaternion(0.0, 0.0, 0.0, 0.0)), arm_params)
+                                             goal_orientation=_quaternion(0.0, 0.0, 0.0, 0.0)), configured(arm_params))
     plan = planner.plan(turn.problem, 'fixed', 'force')
-    response = conv.fill_response(srv.Response(), turn, plan, plan, 0.1)
+    response = conv.fill_response(srv.Response(), turn, PlanResult(plan, plan, '', 0.1))
     assert 'task pose: the tool holds its start orientation' in response.message
     assert 'largest orientation error' in response.message

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from ros_helpers import PARAMS_FILE, ROOT, assert_response_matches_plan, core_plan
 
-from base_reaction_planner.core import config
+from base_reaction_planner import parameters
 
 spec = importlib.util.spec_from_file_location("service_load", ROOT / "benchmarks" / "service_load.py")
 load = importlib.util.module_from_spec(spec)
@@ -47,7 +47,7 @@ def test_every_request_is_answered_correctly(result):
     from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
     assert result.rss_end_kib is not None and result.node_exit == 0, result.node_stderr[-4000:]  # it stayed up
-    params = config.read_params_file(PARAMS_FILE)
+    params = dict(parameters.read_params_file(PARAMS_FILE), **load.JOINT_4_LIMITS)
     expected = _expected(params)
     assert sum(k.name == "report" for k in result.sent) <= load.REPORT_AT_MOST
     assert {k.name for k in result.sent} == {k.name for k in load.KINDS}

@@ -21,14 +21,21 @@ import pytest
 
 from ros_helpers import PARAMS_FILE, RosRig, assert_response_matches_plan, make_request
 
-from base_reaction_planner import cli
-from base_reaction_planner import ros_conversions as conv
-from base_reaction_planner.core import config, errors, planner
+from base_reaction_planner.cli import main as cli
+from base_reaction_planner.ros import conversions as conv
+from base_reaction_planner import parameters
+from base_reaction_planner.core import errors, planner
 from base_reaction_planner.core.problem import PlanningProblem
-from base_reaction_planner.core.timing.planning import cycloid_problem
-from base_reaction_planner.planner_node import validate_parameters
+from base_reaction_planner.core.timing.timed_plan import cycloid_problem
+
+from base_reaction_planner.core.planner import PlanResult
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def configured(params: dict):
+    """The node's configuration of a parameter dict (the arm built once, the defaults checked)."""
+    return parameters.Configuration.from_parameters(params).check_defaults()
 
 
 @pytest.fixture(scope='module')
@@ -40,30 +47,30 @@ def srv():
 
 @pytest.fixture(scope='module')
 def params():
-    values = config.read_params_file(PARAMS_FILE)
+    values = parameters.read_params_file(PARAMS_FILE)
     values['wrench_publish_mode'] = 'burst'
     return values
 
 
 def core_problem(params, **settings) -> PlanningProblem:
     return PlanningProblem(
-        config.build_chain(params), np.array(params['start_positions']), np.array(params['goal']),
+        parameters.build_chain(params), np.array(params['start_positions']), np.array(params['goal']),
         params['duration'], params['max_acceleration'], tuple(params['robot.redundant_joints']),
-        dataclasses.replace(config.build_settings(params), **settings))
+        dataclasses.replace(parameters.build_settings(params), **settings))
 
 
 # ------------------------------------------------------------------ requests and parameters
 
 
 def test_timing_fields_default_to_the_parameters_and_override_them(params):
-    resolved = conv.resolve_request(make_request(), params)
+    resolved = conv.resolve_request(make_request(), configured(params))
     s = resolved.problem.settings
     assert (s.timing, s.max_base_force, s.max_base_moment) == ('cycloid', 0.0, 0.0)
     request = make_request(method='fixed', timing='time_optimal', max_base_force=10.0, max_base_moment=7.5)
-    s = conv.resolve_request(request, params).problem.settings
+    s = conv.resolve_request(request, configured(params)).problem.settings
     assert (s.timing, s.max_base_force, s.max_base_moment) == ('time_optimal', 10.0, 7.5)
     limited = dict(params, timing='min_peak', method='fixed', max_base_force=12.0)
-    s = conv.resolve_request(make_request(), limited).problem.settings
+    s = conv.resolve_request(make_request(), configured(limited)).problem.settings
     assert (s.timing, s.max_base_force) == ('min_peak', 12.0)
 
 
@@ -76,18 +83,18 @@ def test_timing_fields_default_to_the_parameters_and_override_them(params):
 ])
 def test_bad_timing_fields_are_invalid_requests(params, fields, pattern):
     with pytest.raises(errors.InvalidRequest, match=pattern):
-        conv.resolve_request(make_request(**fields), params)
+        conv.resolve_request(make_request(**fields), configured(params))
 
 
 def test_a_parameter_set_with_an_unsupported_method_and_timing_is_refused(params):
-    validate_parameters(dict(params, method='fixed', timing='min_peak'))
-    validate_parameters(dict(params, method='global', timing='optimal'))
-    with pytest.raises(config.ConfigError, match="parameters 'method' and 'timing'"):
-        validate_parameters(dict(params, method='global', timing='min_peak'))
-    with pytest.raises(config.ConfigError, match="must be one of cycloid, optimal, min_peak, time_optimal"):
-        config.check_value('timing', 'fast')
-    with pytest.raises(config.ConfigError, match="must be >= 0"):
-        config.check_value('max_base_force', -2.0)
+    configured(dict(params, method='fixed', timing='min_peak'))
+    configured(dict(params, method='global', timing='optimal'))
+    with pytest.raises(parameters.ConfigError, match="parameters 'method' and 'timing'"):
+        configured(dict(params, method='global', timing='min_peak'))
+    with pytest.raises(parameters.ConfigError, match="must be one of cycloid, optimal, min_peak, time_optimal"):
+        parameters.check_value('timing', 'fast')
+    with pytest.raises(parameters.ConfigError, match="must be >= 0"):
+        parameters.check_value('max_base_force', -2.0)
 
 
 def test_response_duration_and_message_say_the_timing(srv, params):
@@ -95,7 +102,7 @@ def test_response_duration_and_message_say_the_timing(srv, params):
     plan = planner.plan(problem, 'fixed', 'force')
     baseline = planner.plan(cycloid_problem(problem, plan.time[-1]), 'fixed', 'force')
     resolved = conv.ResolvedRequest(problem, 'fixed', 'force', 'parameter')
-    response = conv.fill_response(srv.Response(), resolved, plan, baseline, 0.1)
+    response = conv.fill_response(srv.Response(), resolved, PlanResult(plan, baseline, '', 0.1))
     assert response.duration == plan.time[-1] == pytest.approx(1.9004, abs=1e-4)
     assert f'timing time_optimal: duration {plan.time[-1]:.6g} s' in response.message
     assert response.baseline_peak_force > 10.0 >= response.peak_force / 1.001

@@ -75,7 +75,7 @@ ARMS = (
 
 def _node_command(arm: Arm) -> list[str]:
     script = Path(sys.executable).with_name('planner_node')
-    command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.planner_node']
+    command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.ros.node']
     command += ['--ros-args', '--params-file', str(arm.params_file)]
     if arm.urdf is not None:
         from robot_description_params import params_text  # noqa: PLC0415 - tools/, next to this script
@@ -148,11 +148,11 @@ def _run_arm(arm: Arm) -> int:
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from base_reaction_planner.core import config
+    from base_reaction_planner import parameters
     from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
     overrides = {'robot_description': arm.urdf.read_text()} if arm.urdf is not None else None
-    params = config.read_params_file(arm.params_file, overrides=overrides)
+    params = parameters.read_params_file(arm.params_file, overrides=overrides)
     command = _node_command(arm)
     print(f'\ndemo: === {arm.name} ===')
     print(f'demo: starting {" ".join(str(c) for c in command)}')

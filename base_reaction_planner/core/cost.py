@@ -1,4 +1,4 @@
-"""The cost B = RᵀQR with R = [F₀ N₀]ᵀ and Q = diag(w₁ I, w₂ I), eqs. (29)–(39)."""
+"""The cost B = RᵀQR with R = [F₀ N₀]ᵀ and Q = diag(w₁ I, w₂ I), eqs. (29)–(39), and what a plan minimises."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InvalidRequest
+from base_reaction_planner.core.errors import InvalidRequest
 
 COST_CASES = ("force", "moment", "combined")
 """Case 1 (33)–(35), Case 2 (36)–(37), Case 3 (38)–(39)."""
@@ -50,6 +50,19 @@ def combined_weights(force_mean_square: float, moment_mean_square: float) -> Cos
             raise InvalidRequest(f"mean-square reactions must be finite and >= 0, got {value}")
     return CostWeights(1.0 / force_mean_square if force_mean_square > 0.0 else 1.0,
                        1.0 / moment_mean_square if moment_mean_square > 0.0 else 1.0)
+
+
+@dataclass(frozen=True)
+class Objective:
+    """What a plan minimises: cost case ``cost`` with ``weights`` (w₁, w₂ of eq. 31).
+
+    ``combined``: the combined case's weights (eq. 39) when they are known, so
+    that the plan's summary carries ∫B dt of that case too.
+    """
+
+    cost: str
+    weights: CostWeights
+    combined: CostWeights | None = None
 
 
 def case_weights(case: str) -> CostWeights:

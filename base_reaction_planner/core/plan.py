@@ -7,10 +7,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .cost import CostWeights, combined_weights
-from .model.kinematics import chain_frames
-from .model.newton_euler import inverse_dynamics, momentum
-from .problem import PlanningProblem
+from base_reaction_planner.core.cost import CostWeights, Objective, combined_weights
+from base_reaction_planner.core.model.kinematics import chain_frames
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics, momentum
+from base_reaction_planner.core.problem import PlanningProblem
 
 
 @dataclass(frozen=True)
@@ -155,55 +155,80 @@ def jump_at(problem: PlanningProblem, t: float, q: np.ndarray, before: np.ndarra
     return Jump(float(t), np.array(before), np.array(after), -(p1 - p0)[0], -(l1 - l0)[0])
 
 
-def assemble(
-    problem: PlanningProblem,
-    method: str,
-    cost: str,
-    weights: CostWeights,
-    t: np.ndarray,
-    q: np.ndarray,
-    qd: np.ndarray,
-    qdd: np.ndarray,
-    started: float,
-    evaluations: int,
-    jumps: tuple[Jump, ...] = (),
-    steps: StepRecord | None = None,
-    executable: bool = True,
-    notes: tuple[str, ...] = (),
-    combined: CostWeights | None = None,
-    acceleration_steps: tuple[AccelerationStep, ...] = (),
-) -> Plan:
-    """Evaluate the base reaction at the samples and summarise; ``started`` = time.perf_counter() at start."""
+@dataclass(frozen=True)
+class JointMotion:
+    """Joint motion sampled at ``time`` (N,) [s]: q, q̇, q̈ (N, m) [rad | m and their rates]."""
+
+    time: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    accelerations: np.ndarray
+
+
+def assemble(problem: PlanningProblem, method: str, objective: Objective, motion: JointMotion, started: float, *,
+             evaluations: int = 0, jumps: tuple[Jump, ...] = (), steps: StepRecord | None = None,
+             executable: bool = True, notes: tuple[str, ...] = (),
+             acceleration_steps: tuple[AccelerationStep, ...] = ()) -> Plan:
+    """A method's motion as a :class:`Plan`: the base reaction (Newton–Euler) at every sample, and the summary.
+
+    ``started`` = time.perf_counter() when the method started; ``evaluations``:
+    base-wrench evaluations it spent; the rest is what the method knows of its
+    own motion (velocity jumps, its step record, acceleration steps, notes).
+    """
+    t, q, qd, qdd = motion.time, motion.positions, motion.velocities, motion.accelerations
     dyn = inverse_dynamics(problem.chain, q, qd, qdd)
-    force, moment = dyn.base_force, dyn.base_moment
     targets = problem.path().evaluate(t)[0]
-    target = targets[:, :3]
     frames = chain_frames(problem.chain, q)
-    ee = frames.ee_position
+    summary = summarise(problem, objective, motion, dyn.base_force, dyn.base_moment, frames, targets, started,
+                        evaluations, tuple(jumps), tuple(acceleration_steps))
+    return Plan(
+        problem=problem,
+        method=method,
+        cost=objective.cost,
+        weights=objective.weights,
+        time=t,
+        positions=q,
+        velocities=qd,
+        accelerations=qdd,
+        ee_position=frames.ee_position,
+        ee_target=targets[:, :3],
+        base_force=dyn.base_force,
+        base_moment=dyn.base_moment,
+        joint_efforts=dyn.joint_efforts,
+        summary=summary,
+        jumps=tuple(jumps),
+        steps=steps,
+        executable=executable,
+        notes=tuple(notes) + problem.notes(),
+        acceleration_steps=tuple(acceleration_steps),
+    )
+
+
+def summarise(problem: PlanningProblem, objective: Objective, motion: JointMotion, force: np.ndarray,
+              moment: np.ndarray, frames, targets: np.ndarray, started: float, evaluations: int,
+              jumps: tuple[Jump, ...], acceleration_steps: tuple[AccelerationStep, ...]) -> PlanSummary:
+    """The figures of merit of a sampled motion and its base wrench (F₀, N₀ (N, 3), base frame)."""
+    t, qd = motion.time, motion.velocities
     fmag, nmag = np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1)
     duration = float(t[-1] - t[0])
-    integrals = {
-        "force": integrate(t, fmag**2),
-        "moment": integrate(t, nmag**2),
-    }
-    if combined is not None:
-        integrals["combined"] = integrate(t, combined.evaluate(force, moment))
-    own = integrate(t, weights.evaluate(force, moment))
+    integrals = {"force": integrate(t, fmag**2), "moment": integrate(t, nmag**2)}
+    if objective.combined is not None:
+        integrals["combined"] = integrate(t, objective.combined.evaluate(force, moment))
     jf = [float(np.linalg.norm(j.impulse_force)) for j in jumps]
     jm = [float(np.linalg.norm(j.impulse_moment)) for j in jumps]
-    summary = PlanSummary(
+    return PlanSummary(
         peak_force=float(fmag.max()),
         peak_moment=float(nmag.max()),
-        rms_force=float(np.sqrt(integrate(t, fmag**2) / duration)),
-        rms_moment=float(np.sqrt(integrate(t, nmag**2) / duration)),
-        cost_integral=own,
+        rms_force=float(np.sqrt(integrals["force"] / duration)),
+        rms_moment=float(np.sqrt(integrals["moment"] / duration)),
+        cost_integral=integrate(t, objective.weights.evaluate(force, moment)),
         cost_integrals=integrals,
         impulse_count=len(jumps),
         max_impulse_force=max(jf, default=0.0),
         max_impulse_moment=max(jm, default=0.0),
         total_impulse_force=float(sum(jf)),
         total_impulse_moment=float(sum(jm)),
-        max_tracking_error=float(np.max(np.linalg.norm(ee - target, axis=1))),
+        max_tracking_error=float(np.max(np.linalg.norm(frames.ee_position - targets[:, :3], axis=1))),
         start_speed=float(np.max(np.abs(qd[0]))),
         end_speed=float(np.max(np.abs(qd[-1]))),
         planning_time=time.perf_counter() - started,
@@ -215,27 +240,6 @@ def assemble(
         max_moment_step=max((float(np.linalg.norm(a.moment_after - a.moment_before)) for a in acceleration_steps),
                             default=0.0),
         max_orientation_error=float(np.max(problem.task_space().orientation_error(targets, frames))),
-    )
-    return Plan(
-        problem=problem,
-        method=method,
-        cost=cost,
-        weights=weights,
-        time=t,
-        positions=q,
-        velocities=qd,
-        accelerations=qdd,
-        ee_position=ee,
-        ee_target=target,
-        base_force=force,
-        base_moment=moment,
-        joint_efforts=dyn.joint_efforts,
-        summary=summary,
-        jumps=tuple(jumps),
-        steps=steps,
-        executable=executable,
-        notes=tuple(notes) + problem.notes(),
-        acceleration_steps=tuple(acceleration_steps),
     )
 
 

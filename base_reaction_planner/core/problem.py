@@ -1,4 +1,4 @@
-"""A point-to-point planning request and the settings every method shares."""
+"""A point-to-point planning problem: the arm, where it starts, where the tool goes, how fast."""
 
 from __future__ import annotations
 
@@ -6,87 +6,21 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .model.chain import SerialChain
-from .path.cycloid import ROOTS, CycloidProfile, minimum_acceleration
-from .errors import InfeasibleTiming, InvalidRequest, InvalidStartState
-from .model.kinematics import end_effector_pose, forward_kinematics
-from .model.rotations import QUATERNION_TOLERANCE, quaternion_matrix, quaternion_norm_error
-from .model.vectors import norm
-from .path.line import StraightLinePath
-from .path.pose import PosePath
-from .path.timing import TIMING_LAWS, TimingLaw
-from .redundancy import JointSplit, Resolver
-from .task import DIMENSIONS, POSE, POSITION, TASKS, TaskSpace
+from base_reaction_planner.core.model.chain import SerialChain
+from base_reaction_planner.core.timing.cycloid import CycloidProfile, minimum_acceleration
+from base_reaction_planner.core.errors import InfeasibleTiming, InvalidRequest, InvalidStartState
+from base_reaction_planner.core.model.kinematics import end_effector_pose, forward_kinematics
+from base_reaction_planner.core.model.rotations import QUATERNION_TOLERANCE, quaternion_matrix, quaternion_norm_error
+from base_reaction_planner.core.model.vectors import norm
+from base_reaction_planner.core.path.line import StraightLinePath
+from base_reaction_planner.core.path.pose import PosePath
+from base_reaction_planner.core.timing.law import TimingLaw
+from base_reaction_planner.core.redundancy import JointSplit, Resolver
+from base_reaction_planner.core.settings import MIN_SAMPLE_INTERVALS, REQUEST_DEFAULTS, PlannerSettings
+from base_reaction_planner.core.task import DIMENSIONS, POSE, POSITION, TASKS, TaskSpace
 
 POSE_MIN_JOINTS = 6
 """A pose task needs at least this many joints (J_n is 6 × 6)."""
-
-
-STEP_SOLVERS = ("newton", "hooke_jeeves")
-
-MIN_SAMPLE_INTERVALS = 64
-"""The output grid has at least this many intervals: a motion shorter than 64 sample periods is sampled finer
-(so that the cycloid's bound on |c| for the grid stays above c*, see path.cycloid)."""
-
-
-@dataclass(frozen=True)
-class HookeJeevesOptions:
-    """Direct search of §6.5: initial step [rad/s per coefficient], stop below ``tolerance``."""
-
-    initial_step: float = 0.1
-    tolerance: float = 1e-7
-    max_evaluations: int = 2000
-
-
-@dataclass(frozen=True)
-class PlannerSettings:
-    """Settings shared by the methods; defaults are the report's where it has one."""
-
-    time_step: float = 0.1  # optimisation step Δt [s] (§8.3)
-    sample_period: float = 0.01  # output grid [s], independent of Δt
-    cycloid_root: str = "upper"  # "upper": the report's c; "lower": the other root
-    shape_degree: int = 1  # k in f = [1, t, …, t^k], eq. (25); the report: 1
-    ik_tolerance: float = 1e-10  # |r(t) − g(q)| [m] every sample must meet
-    max_condition: float = 1e8  # cond(J_n) above this is a singular path
-    local_brake_time: float = 0.5  # `local`: length of the terminal braking phase [s]
-    step_solver: str = "newton"  # `local`'s per-step optimiser: "newton" or "hooke_jeeves"
-    report_step_solver: str = "hooke_jeeves"  # `report`'s: Hooke–Jeeves, as the report did, or "newton"
-    hooke_jeeves: HookeJeevesOptions = field(default_factory=HookeJeevesOptions)
-    global_intervals: int = 8  # `global`: spline intervals of the first level
-    global_max_intervals: int = 128  # `global`: refinement stops here at the latest
-    global_tolerance: float = 1e-4  # `global`: relative change of J that ends refinement
-    global_zero_end_acceleration: bool = False  # `global`: q̈ = 0 at both ends too (slower convergence)
-    timing: str = "cycloid"  # speed law along the line: one of TIMING_LAWS (core/timing)
-    timing_zero_end_acceleration: bool = False  # optimised laws: s̈ = 0 at both ends too
-    max_base_force: float = 0.0  # limit on |F₀| [N] every plan must keep; 0: none
-    max_base_moment: float = 0.0  # limit on |N₀| [N m]; 0: none
-
-    def __post_init__(self) -> None:
-        for name in ("time_step", "sample_period", "ik_tolerance", "max_condition"):
-            value = getattr(self, name)
-            if not np.isfinite(value) or value <= 0.0:
-                raise InvalidRequest(f"{name} must be a finite number > 0, got {value}")
-        if not np.isfinite(self.local_brake_time) or self.local_brake_time < 0.0:
-            raise InvalidRequest(f"local_brake_time must be finite and >= 0 s, got {self.local_brake_time}")
-        if self.cycloid_root not in ROOTS:
-            raise InvalidRequest(f"cycloid_root must be one of {ROOTS}, got {self.cycloid_root!r}")
-        if int(self.shape_degree) != self.shape_degree or self.shape_degree < 0:
-            raise InvalidRequest(f"shape_degree must be an integer >= 0, got {self.shape_degree}")
-        if int(self.global_intervals) != self.global_intervals or self.global_intervals < 2:
-            raise InvalidRequest(f"global_intervals must be an integer >= 2, got {self.global_intervals}")
-        if self.global_max_intervals < self.global_intervals:
-            raise InvalidRequest("global_max_intervals must be >= global_intervals")
-        if not np.isfinite(self.global_tolerance) or self.global_tolerance <= 0.0:
-            raise InvalidRequest(f"global_tolerance must be a finite number > 0, got {self.global_tolerance}")
-        for name in ("step_solver", "report_step_solver"):
-            if getattr(self, name) not in STEP_SOLVERS:
-                raise InvalidRequest(f"{name} must be 'newton' or 'hooke_jeeves', got {getattr(self, name)!r}")
-        if self.timing not in TIMING_LAWS:
-            raise InvalidRequest(f"unknown timing {self.timing!r}; known timings: {', '.join(TIMING_LAWS)}")
-        for name, unit in (("max_base_force", "N"), ("max_base_moment", "N m")):
-            value = getattr(self, name)
-            if not np.isfinite(value) or value < 0.0:
-                raise InvalidRequest(f"{name} must be finite and >= 0 {unit} (0: no limit), got {value}")
 
 
 @dataclass(frozen=True)
@@ -118,7 +52,7 @@ class PlanningProblem:
     timing_law: TimingLaw | None = None  # s(t) along the line; None: the report's cycloid from the settings
     task: str = POSITION  # what the end effector follows: "position" (its point) or "pose" (point and orientation)
     goal_orientation: np.ndarray | None = None  # pose: the tool frame's (x, y, z, w) in the base frame; None: hold
-    max_angular_acceleration: float = 2.0  # pose: bound on the tool's |ω̇| [rad/s²]
+    max_angular_acceleration: float = REQUEST_DEFAULTS.max_angular_acceleration  # pose: bound on |ω̇| [rad/s²]
 
     def __post_init__(self) -> None:
         # Malformed fields first (InvalidRequest), then the start state (InvalidStartState): the first two

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model.chain import SerialChain
-from .model.kinematics import (
+from base_reaction_planner.core.model.chain import SerialChain
+from base_reaction_planner.core.model.kinematics import (
     ChainFrames,
     ChainMotion,
     angular_jacobian_dot,
@@ -31,7 +31,7 @@ from .model.kinematics import (
     jacobian_dot,
     jacobian_of_motion,
 )
-from .model.rotations import matrix_quaternion, rotation_vector
+from base_reaction_planner.core.model.rotations import matrix_quaternion, rotation_vector
 
 POSITION = "position"
 POSE = "pose"

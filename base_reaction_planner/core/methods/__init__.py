@@ -1,1 +1,2 @@
-"""The planning methods: the integral-cost optimum, the report's per-step schemes and the baselines."""
+"""The planning methods (registered in :mod:`.registry`): the integral-cost optimum, the report's per-step
+schemes and the baselines."""

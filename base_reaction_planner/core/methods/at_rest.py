@@ -13,13 +13,12 @@ import time
 
 import numpy as np
 
-from ..cost import CostWeights
-from ..plan import Plan, assemble
-from ..problem import PlanningProblem
+from base_reaction_planner.core.cost import Objective
+from base_reaction_planner.core.plan import JointMotion, Plan, assemble
+from base_reaction_planner.core.problem import PlanningProblem
 
 
-def plan_at_rest(problem: PlanningProblem, method: str, cost: str, weights: CostWeights,
-                 combined: CostWeights | None = None) -> Plan:
+def plan_at_rest(problem: PlanningProblem, objective: Objective, method: str) -> Plan:
     """The at-rest plan, labelled with the ``method`` that was asked for."""
     started = time.perf_counter()
     t = problem.sample_times()
@@ -27,5 +26,4 @@ def plan_at_rest(problem: PlanningProblem, method: str, cost: str, weights: Cost
     zero = np.zeros_like(q)
     note = (f"zero-length motion: the goal is {problem.distance:.3g} m from the start point, within ik_tolerance "
             f"({problem.settings.ik_tolerance:g} m); the arm stays at rest")
-    return assemble(problem, method, cost, weights, t, q, zero, zero.copy(), started, 0, notes=(note,),
-                    combined=combined)
+    return assemble(problem, method, objective, JointMotion(t, q, zero, zero.copy()), started, notes=(note,))

@@ -30,7 +30,7 @@ PRISMATIC = "prismatic"
 JOINT_TYPES = (REVOLUTE, PRISMATIC)
 
 
-def _finite(owner: str, label: str, value) -> None:
+def _require_finite(owner: str, label: str, value) -> None:
     if not np.all(np.isfinite(value)):
         raise ValueError(f"{owner}: {label} must be finite, got {np.asarray(value).tolist()}")
 
@@ -51,9 +51,9 @@ class Inertial:
         if inertia.shape == (3,):
             inertia = np.diag(inertia)
         object.__setattr__(self, "inertia", inertia.reshape(3, 3))
-        _finite(self.owner, "mass", self.mass)
-        _finite(self.owner, "centre of mass", self.com)
-        _finite(self.owner, "inertia", self.inertia)
+        _require_finite(self.owner, "mass", self.mass)
+        _require_finite(self.owner, "centre of mass", self.com)
+        _require_finite(self.owner, "inertia", self.inertia)
         if self.mass < 0:
             raise ValueError(f"{self.owner}: mass must be >= 0, got {self.mass}")
         scale = max(1.0, float(np.max(np.abs(self.inertia))))
@@ -81,15 +81,17 @@ class Inertial:
         return Inertial(mass, com, inertia, self.owner)
 
 
-NO_LIMIT = 1e8
-"""A limit at or beyond ±this is none to the optimisers (the parameter table's ±1e9 placeholders)."""
+NO_LIMIT = 1e9
+"""A joint limit of this magnitude or more is no limit: :class:`JointLimits` stores it as ±inf (the one way
+the model says "none"). Parameter tables write it as ±1e9, as ROS parameter files carry no infinity."""
 
 
 @dataclass(frozen=True)
 class JointLimits:
     """Position [rad | m], speed [rad/s | m/s], acceleration [rad/s² | m/s²] and effort [N m | N] limits.
 
-    Infinite means none (a continuous joint has no position limits).
+    Infinite means none (a continuous joint has no position limits); a value of magnitude
+    :data:`NO_LIMIT` or more is stored as infinite.
     """
 
     lower: float = -np.inf
@@ -104,6 +106,8 @@ class JointLimits:
             value = float(getattr(self, name))
             if np.isnan(value):
                 raise ValueError(f"{self.owner}: {name} limit must be a number, got nan")
+            if abs(value) >= NO_LIMIT:
+                value = float(np.copysign(np.inf, value))
             object.__setattr__(self, name, value)
         if not self.lower <= self.upper:
             raise ValueError(f"{self.owner}: lower limit {self.lower} exceeds upper limit {self.upper}")
@@ -130,13 +134,13 @@ class Link:
         placement = np.asarray(self.placement, dtype=float)
         if placement.shape != (4, 4):
             raise ValueError(f"joint {self.name!r}: placement must be a 4x4 transform")
-        _finite(f"joint {self.name!r}", "placement", placement)
+        _require_finite(f"joint {self.name!r}", "placement", placement)
         rot = placement[:3, :3]
         if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-9) or np.linalg.det(rot) < 0:
             raise ValueError(f"joint {self.name!r}: placement rotation is not a rotation matrix")
         object.__setattr__(self, "placement", placement)
         axis = np.asarray(self.axis, dtype=float).reshape(3)
-        _finite(f"joint {self.name!r}", "axis", axis)
+        _require_finite(f"joint {self.name!r}", "axis", axis)
         norm = float(np.linalg.norm(axis))
         if abs(norm - 1.0) > 1e-6:
             raise ValueError(f"joint {self.name!r}: axis must be a unit vector, got {axis.tolist()} (norm {norm:.6g})")

@@ -26,7 +26,7 @@ from functools import cache
 
 import numpy as np
 
-from .kinematics import ChainFrames, axis_skews
+from base_reaction_planner.core.model.kinematics import ChainFrames, axis_skews
 
 ENV = "BASE_REACTION_PLANNER_NUMBA"
 

@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .chain import REVOLUTE, Inertial, JointLimits, Link, SerialChain
-from .transforms import dh_transform
+from base_reaction_planner.core.model.chain import REVOLUTE, Inertial, JointLimits, Link, SerialChain
+from base_reaction_planner.core.model.transforms import dh_transform
 
 
 @dataclass(frozen=True)

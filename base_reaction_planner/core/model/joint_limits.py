@@ -27,7 +27,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from .chain import JointLimits, SerialChain
+from base_reaction_planner.core.model.chain import JointLimits, SerialChain
 
 PREFIX = "joint_limits."
 QUANTITIES = ("position", "velocity", "acceleration", "effort")

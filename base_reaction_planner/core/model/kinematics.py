@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .chain import SerialChain
-from .vectors import cross, matvec
+from base_reaction_planner.core.model.chain import SerialChain
+from base_reaction_planner.core.model.vectors import cross, matvec
 
 
 @dataclass(frozen=True)

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .chain import SerialChain
-from .kinematics import ChainMotion, chain_motion
-from .vectors import cross, matvec
+from base_reaction_planner.core.model.chain import SerialChain
+from base_reaction_planner.core.model.kinematics import ChainMotion, chain_motion
+from base_reaction_planner.core.model.vectors import cross, matvec
 
 
 @dataclass(frozen=True)

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .chain import Inertial, SerialChain
-from .dh import DHRow, dh_chain
-from .transforms import xyz_rpy_transform
+from base_reaction_planner.core.model.chain import Inertial, SerialChain
+from base_reaction_planner.core.model.dh import DHRow, dh_chain
+from base_reaction_planner.core.model.transforms import xyz_rpy_transform
 
 L1, L2, L3 = 0.5, 1.0, 1.0
 """Link lengths l₁, l₂, l₃ [m] (assumed)."""

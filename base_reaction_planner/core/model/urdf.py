@@ -41,9 +41,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .chain import PRISMATIC, REVOLUTE, Inertial, JointLimits, Link, SerialChain
-from .safe_xml import Element, XMLError, parse_xml
-from .transforms import inverse, translation, xyz_rpy_transform
+from base_reaction_planner.core.model.chain import PRISMATIC, REVOLUTE, Inertial, JointLimits, Link, SerialChain
+from base_reaction_planner.core.model.safe_xml import Element, XMLError, parse_xml
+from base_reaction_planner.core.model.transforms import inverse, translation, xyz_rpy_transform
 
 MOVABLE_TYPES = {"revolute": REVOLUTE, "continuous": REVOLUTE, "prismatic": PRISMATIC}
 JOINT_TYPES = (*MOVABLE_TYPES, "fixed", "floating", "planar")

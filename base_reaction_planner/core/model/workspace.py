@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .chain import PRISMATIC, SerialChain
-from .vectors import norm
+from base_reaction_planner.core.model.chain import PRISMATIC, SerialChain
+from base_reaction_planner.core.model.vectors import norm
 
 
 MAX_REACH = 1e6

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.vectors import norm
-from .timing import TimingLaw
+from base_reaction_planner.core.model.vectors import norm
+from base_reaction_planner.core.timing.law import TimingLaw
 
 
 @dataclass(frozen=True)

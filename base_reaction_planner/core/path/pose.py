@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.rotations import rotation_matrix, rotation_vector
-from ..task import pose_targets
-from .timing import TimingLaw
+from base_reaction_planner.core.model.rotations import rotation_matrix, rotation_vector
+from base_reaction_planner.core.task import pose_targets
+from base_reaction_planner.core.timing.law import TimingLaw
 
 
 @dataclass(frozen=True)

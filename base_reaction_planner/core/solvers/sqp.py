@@ -22,7 +22,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from .qp import solve_qp
+from base_reaction_planner.core.solvers.qp import solve_qp
 
 
 class EvaluationFailure(Exception):
@@ -146,7 +146,7 @@ def _bfgs(hessian: np.ndarray, step: np.ndarray, change: np.ndarray) -> np.ndarr
     return hessian - np.outer(hs, hs) / shs + np.outer(r, r) / float(step @ r)
 
 
-def minimise(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOptions(),
+def solve_sqp(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPOptions(),
              multipliers: np.ndarray | None = None, exact: bool = False,
              on_iteration: Callable | None = None) -> SQPResult:
     """Minimise ``problem`` from x0 (where it must evaluate); see the module docstring.

@@ -26,7 +26,7 @@ from typing import Callable
 import numpy as np
 from scipy.linalg import LinAlgError, solveh_banded
 
-from .phase_plane import Local, TimingProgram
+from base_reaction_planner.core.timing.program import Local, TimingProgram
 
 SHRINK = 30.0
 """μ is divided by this after each centring."""
@@ -80,7 +80,7 @@ def _solve_bordered(diag: np.ndarray, off: np.ndarray, border: np.ndarray, corne
     return x0 - tb @ y, y
 
 
-def minimise(program: TimingProgram, z0: np.ndarray, duration: float | None = None, rtol: float = 1e-8,
+def solve_barrier(program: TimingProgram, z0: np.ndarray, duration: float | None = None, rtol: float = 1e-8,
              max_newton: int = 400, stop: Callable[[np.ndarray], bool] | None = None) -> BarrierResult:
     """Minimise the program's objective from the strictly feasible z0 (on duration = T if ``duration``).
 

@@ -25,8 +25,8 @@ from typing import Protocol
 import numpy as np
 from scipy.interpolate import BSpline, make_lsq_spline
 
-from ..model.newton_euler import inverse_dynamics
-from ..problem import PlanningProblem
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics
+from base_reaction_planner.core.problem import PlanningProblem
 
 TRACK_NODES = 17
 """IK continuation (sequential, keeps the start's branch) runs on this many nodes, the rest are batch Newton."""

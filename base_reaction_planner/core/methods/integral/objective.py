@@ -17,19 +17,18 @@ motions of equal cost: a joint that does not change the base reaction (a
 wrist roll whose body's centre of mass lies on its axis, for the force) then
 stays still instead of drifting along a flat direction of J. J, the constraints and their first and second
 derivatives are sums over the nodes, assembled through the spline's local
-windows. Limits at or beyond ±1e8 count as none.
+windows. Infinite limits are none.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ...cost import CostWeights
-from ...errors import PlanningError
-from ...model.chain import NO_LIMIT
-from ...solvers.sqp import EvaluationFailure
-from .basis import SplineBasis
-from .sensitivity import PathSensitivity
+from base_reaction_planner.core.cost import CostWeights
+from base_reaction_planner.core.errors import PlanningError
+from base_reaction_planner.core.solvers.sqp import EvaluationFailure
+from base_reaction_planner.core.methods.integral.basis import SplineBasis
+from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
 
 SCREEN = 0.25  # node constraints further than this fraction of their limit from it stay out of the subproblems
 INSIDE = 2e-6  # every limit is moved in by this fraction: a solution within the optimiser's tolerance is within it
@@ -59,8 +58,6 @@ class IntegralProblem:
         for block, limit in ((1, chain.velocity_limits), (2, chain.acceleration_limits), (3, chain.effort_limits)):
             upper[6 + block * m:6 + (block + 1) * m] = limit - margins[block]
             lower[6 + block * m:6 + (block + 1) * m] = -limit + margins[block]
-        upper[upper >= NO_LIMIT] = np.inf
-        lower[lower <= -NO_LIMIT] = -np.inf
         self.hull, self.hull_bounds, self.hull_times, self.hull_labels = self._hull_constraints(upper, lower)
         for block in range(3):  # the redundant joints' q, q̇, q̈ are bounded through their control points
             rows = [6 + block * m + j for j in sensitivity.red]

@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...errors import PlanningError
-from ...model import compiled
-from ...model.kinematics import ChainFrames, chain_frames
-from ...model.newton_euler import inverse_dynamics_of_motion
-from ...problem import PlanningProblem
+from base_reaction_planner.core.errors import PlanningError
+from base_reaction_planner.core.model import compiled
+from base_reaction_planner.core.model.kinematics import ChainFrames, chain_frames
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics_of_motion
+from base_reaction_planner.core.problem import PlanningProblem
 
 COMPLEX_STEP = 1e-30  # complex-step size for ∂/∂q_r [rad or m]
 CURVATURE_STEP = 1e-6  # forward-difference step in q_r for the curvature's q_r rows [rad or m]

@@ -6,11 +6,11 @@ point-to-point motion for the chosen methods and cost cases, and writes to
 ``--out``:
 
 * ``<method>_<cost>.json`` and ``<method>_<cost>.csv`` per run (see
-  :mod:`base_reaction_planner.export` for the formats); under an optimised
+  :mod:`base_reaction_planner.cli.export` for the formats); under an optimised
   speed law (``--timing``) ``<method>_<timing>_<cost>.*``,
 * the PNGs of the report's Figures 4–9 for the cycloid runs, and with two
   speed laws or more ``timing_laws_<cost>.png`` comparing them for ``fixed``
-  (see :mod:`base_reaction_planner.figures`),
+  (see :mod:`base_reaction_planner.cli.figures`),
 
 then prints one summary row per (method, cost) run on stdout.
 
@@ -30,7 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from .core.errors import PlanningError
+from base_reaction_planner.core.errors import PlanningError
 
 PROG = "base-reaction-plan"
 PACKAGE = "base_reaction_planner"
@@ -141,14 +141,11 @@ def build_parser(methods, costs, timings=()) -> argparse.ArgumentParser:
     return parser
 
 
-def _override(config, params: dict, name: str, flag: str, value) -> None:
-    """Put a command-line value into ``params`` through the parameter table's own checks."""
-    if value is None:
-        return
-    try:
-        params[name] = config.check_value(name, value)
-    except config.ConfigError as exc:
-        raise UsageError(f"{flag}: {exc}") from None
+FLAG_PARAMETERS = (("duration", "--duration"), ("max_acceleration", "--max-acceleration"),
+                   ("time_step", "--time-step"), ("goal", "--goal"), ("start_positions", "--start-positions"),
+                   ("max_base_force", "--max-base-force"), ("max_base_moment", "--max-base-moment"),
+                   ("task", "--task"), ("max_angular_acceleration", "--max-angular-acceleration"))
+"""Parameters a command-line flag overrides (through the parameter table's own checks)."""
 
 
 def _check_out_dir(path: Path) -> Path:
@@ -214,10 +211,8 @@ LIMIT_QUANTITIES = ("position", "velocity", "acceleration", "effort")
 
 
 def format_limit_usage(plans, usage) -> str:
-    """How much of each joint limit the plans use (``usage``: planner.limit_usage); '' if they use none.
-
-    A DH table's "no limit" of 1e9 shows as use 0: the section is printed only
-    when some plan uses at least 0.1 % of some limit.
+    """How much of each joint limit the plans use (``usage``: :func:`~base_reaction_planner.core.checks.limit_usage`);
+    '' if they use none (the section is printed only when some plan uses at least 0.1 % of some limit).
     """
     rows, used = [], 0.0
     for plan in plans:
@@ -235,18 +230,9 @@ def format_limit_usage(plans, usage) -> str:
                       "the range / half the range); above 1 breaks the limit", *lines])
 
 
-def run(argv) -> int:
-    from dataclasses import replace  # noqa: PLC0415
-
-    from .core import config, cost as cost_module, planner, problem as problem_module  # noqa: PLC0415
-    from .core.path.timing import TIMING_LAWS  # noqa: PLC0415
-    from .core.timing.planning import check_timing  # noqa: PLC0415
-
-    methods_known = tuple(planner.METHODS)
-    costs_known = tuple(cost_module.COST_CASES)
-    args = build_parser(methods_known, costs_known, TIMING_LAWS).parse_args(argv)
-    methods = _names(args.method or list(methods_known), methods_known, "method")
-    costs = _names(args.cost or list(costs_known), costs_known, "cost")
+def _read_parameters(args):
+    """The params file (``--config``, with ``--urdf`` as robot_description) and the flags on top of it."""
+    from base_reaction_planner import parameters  # noqa: PLC0415
 
     config_path = args.config or default_config_path()
     if config_path is None:
@@ -259,26 +245,43 @@ def run(argv) -> int:
         except (OSError, UnicodeDecodeError) as exc:
             raise UsageError(f"--urdf: cannot read {str(args.urdf)!r}: {getattr(exc, 'strerror', None) or exc}") from None
     try:
-        params = config.read_params_file(config_path, overrides=overrides)
-    except config.ConfigError as exc:
+        params = parameters.read_params_file(config_path, overrides=overrides)
+    except parameters.ConfigError as exc:
         raise UsageError(str(exc)) from None
-
-    _override(config, params, "duration", "--duration", args.duration)
-    _override(config, params, "max_acceleration", "--max-acceleration", args.max_acceleration)
-    _override(config, params, "time_step", "--time-step", args.time_step)
-    _override(config, params, "goal", "--goal", args.goal)
-    _override(config, params, "start_positions", "--start-positions", args.start_positions)
-    _override(config, params, "max_base_force", "--max-base-force", args.max_base_force)
-    _override(config, params, "max_base_moment", "--max-base-moment", args.max_base_moment)
-    _override(config, params, "task", "--task", args.task)
-    _override(config, params, "max_angular_acceleration", "--max-angular-acceleration",
-              args.max_angular_acceleration)
+    for name, flag in FLAG_PARAMETERS:
+        value = getattr(args, name)
+        if value is not None:
+            try:
+                params[name] = parameters.check_value(name, value)
+            except parameters.ConfigError as exc:
+                raise UsageError(f"{flag}: {exc}") from None
     if args.goal_orientation is not None and params["task"] != "pose":
         raise UsageError("--goal-orientation turns the tool: it needs task pose (--task pose)")
     if args.timing_zero_end_acceleration:
         params["timing_zero_end_acceleration"] = True
-    timings = _names(args.timing, TIMING_LAWS, "timing") if args.timing else [params["timing"]]
-    runs, skipped = [], []  # (timing, method) pairs to plan, and those no timing of them supports
+    return config_path, params
+
+
+def _configuration(args, config_path, params):
+    """The checked configuration: its arm, and a start and goal of the right sizes."""
+    from base_reaction_planner import parameters  # noqa: PLC0415
+
+    try:
+        configuration = parameters.Configuration.from_parameters(params)
+    except (parameters.ConfigError, PlanningError) as exc:
+        raise UsageError(f"config {config_path}: {exc}") from None
+    chain, start = configuration.chain, params["start_positions"]
+    if len(start) != chain.dof:
+        source = "--start-positions" if args.start_positions is not None else f"config {config_path}: start_positions"
+        raise UsageError(f"{source} needs {chain.dof} values ({', '.join(chain.joint_names)}), got {len(start)}")
+    return configuration
+
+
+def _runs(args, methods, timings, quiet: bool) -> list[tuple[str, str]]:
+    """The (timing, method) pairs to plan: each selected method under each selected speed law it supports."""
+    from base_reaction_planner.core.timing.timed_plan import check_timing  # noqa: PLC0415
+
+    runs, skipped = [], []
     for timing in timings:
         for method in methods:
             try:
@@ -291,42 +294,21 @@ def run(argv) -> int:
             runs.append((timing, method))
     if not runs:
         raise UsageError(f"none of the methods {', '.join(methods)} plans under timing {', '.join(timings)}")
-    if skipped and not args.quiet:
+    if skipped and not quiet:
         print(f"{PROG}: note: skipped {', '.join(skipped)} (those timings plan with fixed, or fixed and global only)",
               file=sys.stderr)
-    try:
-        chain = config.build_chain(params)
-        settings = config.build_settings(params)
-    except (config.ConfigError, PlanningError) as exc:
-        raise UsageError(f"config {config_path}: {exc}") from None
-    start = params["start_positions"]
-    if len(start) != chain.dof:
-        source = "--start-positions" if args.start_positions is not None else f"config {config_path}: start_positions"
-        raise UsageError(f"{source} needs {chain.dof} values ({', '.join(chain.joint_names)}), got {len(start)}")
-    if len(params["goal"]) != 3:
-        raise UsageError(f"config {config_path}: goal needs 3 values [m], got {len(params['goal'])}")
-    out_dir = _check_out_dir(args.out)
+    return runs
 
-    def progress(text: str) -> None:
-        if not args.quiet and sys.stderr.isatty():
-            print(f"{PROG}: {text}", file=sys.stderr, flush=True)
 
-    # Method-independent problems (bad start, goal out of reach, timing) fail here once, not once per method,
-    # in the planner's error precedence.
-    problem = problem_module.PlanningProblem(
-        chain, start, params["goal"], params["duration"], params["max_acceleration"],
-        tuple(params["robot.redundant_joints"]), replace(settings, timing="cycloid"), task=params["task"],
-        goal_orientation=args.goal_orientation, max_angular_acceleration=params["max_angular_acceleration"])
-    planner.check_reach(problem)
-    if "cycloid" in timings:
-        problem.path()
+def _plan_runs(problem, runs, costs, out_dir: Path, progress):
+    """Plan every run and write its CSV and JSON: (plans by label and case, failures, files written)."""
+    from dataclasses import replace  # noqa: PLC0415
 
-    from .export import write_csv, write_json  # noqa: PLC0415
+    from base_reaction_planner.cli.export import write_csv, write_json  # noqa: PLC0415
+    from base_reaction_planner.core import planner  # noqa: PLC0415
 
-    started = time.perf_counter()
     results: dict[str, dict] = {}  # label ("global", "fixed/optimal") -> {case: plan}
-    failures = []
-    written = []
+    failures, written = [], []
     for timing, method in runs:
         label = method if timing == "cycloid" else f"{method}/{timing}"
         progress(f"planning {label} ({', '.join(costs)}) ...")
@@ -343,34 +325,76 @@ def run(argv) -> int:
         for case, plan in plans.items():
             stem = out_dir / (f"{method}_{case}" if timing == "cycloid" else f"{method}_{timing}_{case}")
             written += [write_csv(plan, stem.with_suffix(".csv")), write_json(plan, stem.with_suffix(".json"))]
+    return results, failures, written
+
+
+def _draw(results: dict, timings, out_dir: Path) -> list:
+    """The report's figures for the cycloid runs, the speed laws compared for ``fixed``."""
+    from base_reaction_planner.cli.figures import write_figures, write_timing_figures  # noqa: PLC0415
+
+    written = []
+    cycloid_runs = {label: plans for label, plans in results.items() if "/" not in label}
+    if cycloid_runs:
+        written += write_figures(cycloid_runs, out_dir)
+    by_timing = {timing: results[label] for timing in timings
+                 for label in (["fixed"] if timing == "cycloid" else [f"fixed/{timing}"]) if label in results}
+    return written + write_timing_figures(by_timing, out_dir)
+
+
+def _report_failures(failures, any_result: bool) -> None:
+    codes = {code for _, code, _ in failures}
+    if not any_result and len(failures) > 1 and len(codes) == 1:  # the same problem for every method: say it once
+        method, code, message = failures[0]
+        names = ", ".join(m for m, _, _ in failures)
+        print(f"{PROG}: error: planning failed ({code}) for every method ({names}); {method}: {message}",
+              file=sys.stderr)
+    else:
+        for method, code, message in failures:
+            print(f"{PROG}: error: method {method!r} failed ({code}): {message}", file=sys.stderr)
+
+
+def run(argv) -> int:
+    """Parse, plan every (method, speed law) run for the chosen costs, write files and figures, print the table."""
+    from base_reaction_planner.core.checks import check_reach, limit_usage  # noqa: PLC0415
+    from base_reaction_planner.core.cost import COST_CASES  # noqa: PLC0415
+    from base_reaction_planner.core.methods.registry import METHODS  # noqa: PLC0415
+    from base_reaction_planner.core.timing.law import TIMING_LAWS  # noqa: PLC0415
+
+    args = build_parser(METHODS, COST_CASES, TIMING_LAWS).parse_args(argv)
+    methods = _names(args.method or list(METHODS), METHODS, "method")
+    costs = _names(args.cost or list(COST_CASES), COST_CASES, "cost")
+    config_path, params = _read_parameters(args)
+    timings = _names(args.timing, TIMING_LAWS, "timing") if args.timing else [params["timing"]]
+    runs = _runs(args, methods, timings, args.quiet)
+    configuration = _configuration(args, config_path, params)
+    out_dir = _check_out_dir(args.out)
+
+    def progress(text: str) -> None:
+        if not args.quiet and sys.stderr.isatty():
+            print(f"{PROG}: {text}", file=sys.stderr, flush=True)
+
+    # Method-independent problems (bad start, goal out of reach, timing) fail here once, not once per method,
+    # in the planner's error precedence.
+    problem = configuration.problem(timing="cycloid", goal_orientation=args.goal_orientation)
+    check_reach(problem)
+    if "cycloid" in timings:
+        problem.path()
+
+    started = time.perf_counter()
+    results, failures, written = _plan_runs(problem, runs, costs, out_dir, progress)
     if results and not args.no_plots:
         progress("drawing figures ...")
-        from .figures import write_figures, write_timing_figures  # noqa: PLC0415
-
-        cycloid_runs = {label: plans for label, plans in results.items() if "/" not in label}
-        if cycloid_runs:
-            written += write_figures(cycloid_runs, out_dir)
-        by_timing = {timing: results[label] for timing in timings
-                     for label in (["fixed"] if timing == "cycloid" else [f"fixed/{timing}"]) if label in results}
-        written += write_timing_figures(by_timing, out_dir)
+        written += _draw(results, timings, out_dir)
     if results:
         labels = [label for label, plans in results.items() for _ in plans]
         every = [plan for plans in results.values() for plan in plans.values()]
         print(format_table(every, labels))
-        limits = format_limit_usage(every, planner.limit_usage)
+        limits = format_limit_usage(every, limit_usage)
         if limits:
             print("\n" + limits)
         print(f"\nwrote {len(written)} files to {out_dir} in {time.perf_counter() - started:.1f} s")
     if failures:
-        codes = {code for _, code, _ in failures}
-        if not results and len(failures) > 1 and len(codes) == 1:  # the same problem for every method: say it once
-            method, code, message = failures[0]
-            names = ", ".join(m for m, _, _ in failures)
-            print(f"{PROG}: error: planning failed ({code}) for every method ({names}); {method}: {message}",
-                  file=sys.stderr)
-        else:
-            for method, code, message in failures:
-                print(f"{PROG}: error: method {method!r} failed ({code}): {message}", file=sys.stderr)
+        _report_failures(failures, bool(results))
         return 1
     return 0
 
@@ -405,6 +429,3 @@ def main(argv=None) -> int:
 def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
-
-if __name__ == "__main__":
-    sys.exit(main())

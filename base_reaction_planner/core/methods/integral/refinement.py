@@ -30,16 +30,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...cost import CostWeights
-from ...errors import JointLimitViolation, PlanningError
-from ...model.newton_euler import inverse_dynamics
-from ...path.timing import knot_times
-from ...plan import Plan, assemble
-from ...problem import PlanningProblem
-from ...solvers.sqp import EvaluationFailure, SQPOptions, SQPResult, minimise
-from .basis import SplineBasis
-from .objective import IntegralProblem
-from .sensitivity import PathSensitivity
+from base_reaction_planner.core.cost import CostWeights, Objective
+from base_reaction_planner.core.errors import JointLimitViolation, PlanningError
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics
+from base_reaction_planner.core.timing.law import knot_times
+from base_reaction_planner.core.plan import JointMotion, Plan, assemble
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.solvers.sqp import EvaluationFailure, SQPOptions, SQPResult, solve_sqp
+from base_reaction_planner.core.methods.integral.basis import SplineBasis
+from base_reaction_planner.core.methods.integral.objective import IntegralProblem
+from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
 
 QUADRATURE_POINTS = 3  # Gauss–Legendre nodes per quadrature interval (J within 5e-8 of 4 nodes on the report arm)
 QUADRATURE_INTERVALS = 32  # the quadrature partition has at least this many intervals, and twice the spline's
@@ -162,7 +162,7 @@ def _solve(nlp: IntegralProblem, starts: list[np.ndarray], exact: bool) -> SQPRe
     best, first_error = None, None
     for x0 in starts:
         try:
-            result = minimise(nlp, x0, WARM_SQP if exact else SQP, exact=exact)
+            result = solve_sqp(nlp, x0, WARM_SQP if exact else SQP, exact=exact)
         except EvaluationFailure as exc:
             first_error = first_error or exc
             continue
@@ -293,12 +293,12 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
             return levels, False, grid, "the refinement grid is exhausted"
 
 
-def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, combined: CostWeights | None = None,
+def plan_global(problem: PlanningProblem, objective: Objective,
                 starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None, held_start: bool = True) -> Plan:
     """The integral-cost optimum within the limits, rest to rest; see the module docstring (and :func:`optimise`
     for ``starts`` and ``held_start``)."""
     started = time.perf_counter()
-    chain = problem.chain
+    chain, weights = problem.chain, objective.weights
     try:
         levels, converged, grid, stopped = optimise(problem, weights, starts, held_start)
     except EvaluationFailure as exc:
@@ -316,7 +316,7 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
         nlp = _level_problem(problem, weights, grid, final.grid_index, (nlp.sens.t, nlp.node_values(result.x)),
                              margins, nlp.regularisation)
         try:
-            result = minimise(nlp, result.x, WARM_SQP, exact=True)
+            result = solve_sqp(nlp, result.x, WARM_SQP, exact=True)
         except EvaluationFailure:
             break
         t, q, qd, qdd = _on_grid(problem, nlp, result.x)
@@ -344,5 +344,5 @@ def plan_global(problem: PlanningProblem, weights: CostWeights, cost_name: str, 
                 " (neither the optimiser's nor the one with the redundant joints held)")
         notes.append("the global optimiser found no motion within the joint limits; this plan holds the redundant "
                      "joints still (the fixed method's motion)")
-    return assemble(problem, "global", cost_name, weights, t, q, qd, qdd, started, evaluations,
-                    combined=combined, notes=tuple(notes))
+    return assemble(problem, "global", objective, JointMotion(t, q, qd, qdd), started, evaluations=evaluations,
+                    notes=tuple(notes))

@@ -1,4 +1,4 @@
-"""Plans under an optimised speed law (``settings.timing``), and the base-wrench limits every plan keeps.
+"""Plans under an optimised speed law (``settings.timing``).
 
 Which method takes which timing:
 
@@ -24,25 +24,22 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..cost import CostWeights
-from ..errors import InfeasibleTiming, InvalidRequest, PlanningError
-from ..methods.baselines import plan_fixed
-from ..methods.integral.planner import plan_global
-from ..path.timing import TIMING_LAWS
-from ..plan import Plan, assemble
-from ..problem import PlanningProblem
-from .coefficients import HeldRedundant, RedundantPath, SplineRedundant
-from .laws import OPTIMAL_SEGMENTS, PEAK_SEGMENTS, TimingSolution, TimingSolverError, solve_min_peak, solve_optimal, solve_time_optimal
+from base_reaction_planner.core.cost import Objective
+from base_reaction_planner.core.errors import InfeasibleTiming, InvalidRequest
+from base_reaction_planner.core.methods.fixed import plan_fixed
+from base_reaction_planner.core.methods.integral.refinement import plan_global
+from base_reaction_planner.core.plan import JointMotion, Plan, assemble
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.timing.coefficients import HeldRedundant, RedundantPath, SplineRedundant
+from base_reaction_planner.core.timing.law import TIMING_LAWS
+from base_reaction_planner.core.timing.optimised_laws import (OPTIMAL_SEGMENTS, TimingSolution, TimingSolverError,
+                                                              shortest_law, solve_min_peak, solve_optimal)
 
 TIMING_METHODS = {"optimal": ("fixed", "global"), "min_peak": ("fixed",), "time_optimal": ("fixed",)}
 """Methods each optimised timing applies to (``cycloid``: all)."""
 
 ALTERNATION_ROUNDS = 1
 """``global`` + ``optimal``: timing/redundancy rounds after the first (timing with q_r held, then global)."""
-
-WRENCH_TOLERANCE = 1e-3
-"""A plan exceeds a base-wrench limit when its peak is above (1 + this) × the limit (the grids' accuracy)."""
-
 
 def check_timing(method: str, timing: str) -> None:
     """:class:`InvalidRequest` unless ``method`` can plan under ``timing``."""
@@ -73,9 +70,8 @@ def cycloid_problem(problem: PlanningProblem, duration: float | None = None, lim
                    duration=problem.duration if duration is None else float(duration))
 
 
-def sample_law(problem: PlanningProblem, solution: TimingSolution, method: str, cost: str, weights: CostWeights,
-               started: float, combined: CostWeights | None, redundant: RedundantPath | None = None,
-               notes: tuple[str, ...] = ()) -> Plan:
+def sample_law(problem: PlanningProblem, solution: TimingSolution, method: str, objective: Objective,
+               started: float, redundant: RedundantPath | None = None, notes: tuple[str, ...] = ()) -> Plan:
     """The plan along the solution's joint path under its law, on the output grid.
 
     ``problem`` already carries the law (``timing_law``, ``duration``). IK is
@@ -96,7 +92,7 @@ def sample_law(problem: PlanningProblem, solution: TimingSolution, method: str, 
     qd = resolver.velocities(q, v, dqr * sd[:, None])
     qdd = resolver.accelerations(q, qd, vdot, dqr * sdd[:, None] + ddqr * (sd * sd)[:, None])
     evaluations = 3 * coef.s.size
-    return assemble(problem, method, cost, weights, t, q, qd, qdd, started, evaluations, combined=combined,
+    return assemble(problem, method, objective, JointMotion(t, q, qd, qdd), started, evaluations=evaluations,
                     notes=notes + (solution.note(),))
 
 
@@ -104,51 +100,42 @@ def _with_law(problem: PlanningProblem, solution: TimingSolution) -> PlanningPro
     return replace(problem, duration=solution.law.duration, timing_law=solution.law)
 
 
-def plan_timed(problem: PlanningProblem, method: str, cost: str, weights: CostWeights,
-               combined: CostWeights | None = None) -> Plan:
+def plan_timed(problem: PlanningProblem, method: str, objective: Objective) -> Plan:
     """Plan ``method`` under the problem's optimised timing (``settings.timing`` ≠ cycloid)."""
     timing = problem.settings.timing
     check_timing(method, timing)
     started = time.perf_counter()
     if problem.path_parameter().length == 0.0:
-        plan = plan_fixed(cycloid_problem(problem, limits=True), weights, cost, combined)
+        plan = plan_fixed(cycloid_problem(problem, limits=True), objective)
         return replace(plan, notes=plan.notes + (f"timing {timing}: a motion of zero length stays put",))
     if timing == "optimal" and method == "global":
-        return _global_optimal(problem, weights, cost, combined, started)
+        return _global_optimal(problem, objective, started)
     try:
         if timing == "optimal":
-            solution = solve_optimal(problem, weights)
+            solution = solve_optimal(problem, objective.weights)
         elif timing == "min_peak":
-            solution = solve_min_peak(problem, weights)
+            solution = solve_min_peak(problem, objective.weights)
         else:
-            solution = _time_optimal(problem)
+            solution = shortest_law(problem)
     except TimingSolverError as exc:
         if timing == "time_optimal":
             raise
-        plan = plan_fixed(cycloid_problem(problem, limits=True), weights, cost, combined)
+        plan = plan_fixed(cycloid_problem(problem, limits=True), objective)
         return replace(plan, notes=plan.notes + (f"{exc}; planned with the cycloid instead",))
-    return sample_law(_with_law(problem, solution), solution, method, cost, weights, started, combined)
+    return sample_law(_with_law(problem, solution), solution, method, objective, started)
 
 
-def _time_optimal(problem: PlanningProblem) -> TimingSolution:
-    """time_optimal, retried on a finer grid if the solver fails on the first."""
-    try:
-        return solve_time_optimal(problem)
-    except TimingSolverError:
-        return solve_time_optimal(problem, segments=2 * PEAK_SEGMENTS)
-
-
-def _global_optimal(problem: PlanningProblem, weights: CostWeights, cost: str, combined: CostWeights | None,
-                    started: float) -> Plan:
+def _global_optimal(problem: PlanningProblem, objective: Objective, started: float) -> Plan:
     """Alternate the timing (q_r(s) held) and ``global`` (timing held); keep the best plan."""
+    weights = objective.weights
     distance = problem.path_parameter().length
     red = list(problem.split().redundant)
     try:  # the first law only seeds global's path: a coarser grid does (J is second order in it)
         solution = solve_optimal(problem, weights, segments=OPTIMAL_SEGMENTS // 2)
     except TimingSolverError as exc:
-        plan = plan_global(cycloid_problem(problem, limits=True), weights, cost, combined)
+        plan = plan_global(cycloid_problem(problem, limits=True), objective)
         return replace(plan, notes=plan.notes + (f"{exc}; planned with the cycloid instead",))
-    best = plan_global(_with_law(problem, solution), weights, cost, combined)
+    best = plan_global(_with_law(problem, solution), objective)
     rounds = [f"q_r held: timing J = {solution.value:.8g}, global J = {best.summary.cost_integral:.8g}"]
     law = solution.law
     for k in range(ALTERNATION_ROUNDS):
@@ -159,7 +146,7 @@ def _global_optimal(problem: PlanningProblem, weights: CostWeights, cost: str, c
         except (TimingSolverError, InfeasibleTiming) as exc:
             rounds.append(f"round {k + 1}: timing on global's path failed ({exc})")
             break
-        candidate = plan_global(_with_law(problem, solution), weights, cost, combined)
+        candidate = plan_global(_with_law(problem, solution), objective)
         rounds.append(f"round {k + 1}: timing J = {solution.value:.8g}, global J = "
                       f"{candidate.summary.cost_integral:.8g}")
         if candidate.summary.cost_integral >= best.summary.cost_integral:
@@ -168,32 +155,3 @@ def _global_optimal(problem: PlanningProblem, weights: CostWeights, cost: str, c
     summary = replace(best.summary, planning_time=time.perf_counter() - started)
     note = "timing optimal, alternating with global: " + "; ".join(rounds)
     return replace(best, summary=summary, notes=best.notes + (note,))
-
-
-def check_base_wrench(plan: Plan) -> Plan:
-    """Raise :class:`InfeasibleTiming` if the plan's peak |F₀| or |N₀| exceeds the settings' limits.
-
-    The message says the peak reached and the shortest duration of a motion
-    along the path (redundant joints held) that keeps within the limits.
-    """
-    settings = plan.problem.settings
-    for limit, magnitudes, name, unit, what in (
-            (settings.max_base_force, np.linalg.norm(plan.base_force, axis=1), "max_base_force", "N", "|F0|"),
-            (settings.max_base_moment, np.linalg.norm(plan.base_moment, axis=1), "max_base_moment", "N m", "|N0|")):
-        if limit > 0.0 and magnitudes.max() > limit * (1.0 + WRENCH_TOLERANCE):
-            k = int(np.argmax(magnitudes))
-            raise InfeasibleTiming(
-                f"method {plan.method!r} with timing {settings.timing!r} ({plan.time[-1]:g} s) reaches peak {what} "
-                f"{magnitudes[k]:.5g} {unit} at t = {plan.time[k]:.4g} s, above {name} {limit:g} {unit}; "
-                f"{shortest_within_limits(plan.problem)}")
-    return plan
-
-
-def shortest_within_limits(problem: PlanningProblem) -> str:
-    """What the time-optimal law along the path (q_r held) says about the limits, as a sentence."""
-    try:
-        solution = _time_optimal(problem)
-    except PlanningError as exc:
-        return f"no motion along this path meets the limits: {exc}"
-    return (f"the shortest motion along this path within the limits (redundant joints held) takes "
-            f"{solution.law.duration:.6g} s (timing: time_optimal)")

@@ -49,8 +49,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .core.model.kinematics import end_effector_pose
-from .core.model.rotations import matrix_quaternion
+from base_reaction_planner.core.model.kinematics import end_effector_pose
+from base_reaction_planner.core.model.rotations import matrix_quaternion
 
 __all__ = ["plan_to_dict", "write_json", "write_csv", "csv_header"]
 

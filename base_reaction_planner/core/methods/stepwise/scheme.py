@@ -19,22 +19,23 @@ step end t₁, the only instant the report's cost sees.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field
 from math import comb
 
 import numpy as np
 
-from ..cost import CostWeights
-from ..errors import PlanningError
-from .hooke_jeeves import hooke_jeeves
-from .step_limits import acceleration_bounds
-from ..model.newton_euler import base_wrench
-from ..path.line import StraightLinePath
-from ..path.pose import PosePath
-from .piecewise import Segment, sample_segments, shape_functions
-from ..plan import AccelerationStep, Plan, StepRecord, assemble, jump_at
-from ..problem import PlanningProblem
-from ..model.kinematics import chain_motion
-from ..redundancy import Resolver
+from base_reaction_planner.core.cost import CostWeights, Objective
+from base_reaction_planner.core.errors import PlanningError
+from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
+from base_reaction_planner.core.methods.stepwise.step_limits import acceleration_bounds
+from base_reaction_planner.core.model.newton_euler import base_wrench
+from base_reaction_planner.core.path.line import StraightLinePath
+from base_reaction_planner.core.path.pose import PosePath
+from base_reaction_planner.core.methods.stepwise.piecewise import Segment, sample_segments, shape_functions
+from base_reaction_planner.core.plan import AccelerationStep, JointMotion, Jump, Plan, StepRecord, assemble, jump_at
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.model.kinematics import chain_motion
+from base_reaction_planner.core.redundancy import Resolver
 
 
 class StepProblem:
@@ -247,17 +248,15 @@ def acceleration_steps(problem: PlanningProblem, path: StraightLinePath, resolve
     return tuple(out)
 
 
-def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, method: str,
-                  combined: CostWeights | None = None) -> Plan:
-    """Plan with the per-step scheme; ``method`` is ``"report"`` or ``"local"``."""
-    started = time.perf_counter()
+def step_boundaries(problem: PlanningProblem, continuous: bool) -> tuple[np.ndarray, float]:
+    """(the step boundaries 0 = t₀ < … = T, the braking phase's start t_b (T without one)).
+
+    Steps of ``time_step``; ``local`` (``continuous``) brakes from the last
+    boundary at or before T − ``local_brake_time``. A step longer than the
+    motion is one step; a zero-length last step is dropped.
+    """
     settings = problem.settings
-    path = problem.path()
-    resolver = problem.resolver()
-    red = list(resolver.split.redundant)
-    r_count, degree = len(red), settings.shape_degree
     duration, dt = problem.duration, settings.time_step
-    continuous = method == "local"
     if continuous:
         brake_start = np.floor(max(duration - settings.local_brake_time, 0.0) / dt + 1e-9) * dt
     else:
@@ -268,28 +267,63 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
     boundaries = np.array(boundaries)
     if boundaries[-2] >= boundaries[-1] - 1e-12:  # a zero-length last step
         boundaries = np.delete(boundaries, -2)
+    return boundaries, float(brake_start)
+
+
+def _braking_coefficients(rate: np.ndarray, length: float) -> np.ndarray:
+    """q̇_r(t_b)(1 − 3s² + 2s³), s = τ/L, as coefficients of [1, τ, τ², τ³]: at rest at T with q̈_r(T) = 0."""
+    c = np.zeros((rate.size, 4))
+    c[:, 0] = rate
+    c[:, 2] = -3.0 * rate / length**2
+    c[:, 3] = 2.0 * rate / length**3
+    return c
+
+
+@dataclass
+class _Steps:
+    """What the step loop found: the redundant segments, the configurations at the step ends, the record."""
+
+    segments: list[Segment]
+    knot_t: list[float]
+    knot_q: list[np.ndarray]
+    record_t: list[float] = field(default_factory=list)
+    record_force: list[np.ndarray] = field(default_factory=list)
+    record_moment: list[np.ndarray] = field(default_factory=list)
+    record_evaluations: list[int] = field(default_factory=list)
+
+    @property
+    def evaluations(self) -> int:
+        return int(sum(self.record_evaluations))
+
+    def record(self) -> StepRecord:
+        return StepRecord(np.array(self.record_t), np.array(self.record_force).reshape(-1, 3),
+                          np.array(self.record_moment).reshape(-1, 3), np.array(self.record_evaluations, dtype=int))
+
+
+def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights: CostWeights, method: str,
+                    boundaries: np.ndarray, brake_start: float) -> _Steps:
+    """Every step in turn: C minimising B at the step end (``local``: c₀ held, within the limits), then the
+    braking phase (``local``)."""
+    settings = problem.settings
+    red = list(resolver.split.redundant)
+    r_count, degree = len(red), settings.shape_degree
+    continuous = method == "local"
+    solver = settings.report_step_solver if method == "report" else settings.step_solver
     chain = problem.chain
     limits = (chain.lower_limits[red], chain.upper_limits[red], chain.velocity_limits[red],
               chain.acceleration_limits[red])
     q = problem.start_positions.copy()
     qdr_prev = np.zeros(r_count)
     coeffs = np.zeros((r_count, degree + 1))
-    segments, knot_t, knot_q = [], [0.0], [q.copy()]
-    step_t, step_f, step_n, step_evals = [], [], [], []
-    evaluations = 0
+    out = _Steps([], [0.0], [q.copy()])
     for t0, t1 in zip(boundaries[:-1], boundaries[1:]):
         if continuous and t0 >= brake_start - 1e-12:
-            length = t1 - t0
-            c = np.zeros((r_count, 4))
-            c[:, 0] = qdr_prev
-            c[:, 2] = -3.0 * qdr_prev / length**2
-            c[:, 3] = 2.0 * qdr_prev / length**3
-            seg = Segment(t0, t1, q[red].copy(), c)
+            c = _braking_coefficients(qdr_prev, t1 - t0)
             step = StepProblem(problem, path, resolver, weights, t0, t1, q, 3)
             q1 = step.end_states(c[None])[0][0]
-            segments.append(seg)
-            knot_t.append(t1)
-            knot_q.append(q1)
+            out.segments.append(Segment(t0, t1, q[red].copy(), c))
+            out.knot_t.append(t1)
+            out.knot_q.append(q1)
             q = q1
             continue
         step = StepProblem(problem, path, resolver, weights, t0, t1, q, degree)
@@ -298,64 +332,92 @@ def plan_stepwise(problem: PlanningProblem, weights: CostWeights, cost: str, met
             free0 = build.free(coeffs)
         else:
             build = StepCoefficients(r_count, degree)
-            free0 = build.free(_reexpand(coeffs, t0 - segments[-1].start) if segments else coeffs)
-        solver = settings.report_step_solver if method == "report" else settings.step_solver
+            free0 = build.free(_reexpand(coeffs, t0 - out.segments[-1].start) if out.segments else coeffs)
         bounds = None
         if continuous and degree == 1:  # the redundant joints' limits hold on every step and in the braking
-            bounds = acceleration_bounds(q[red], qdr_prev, t1 - t0, brake_start - t1, duration - brake_start,
-                                         *limits)
+            bounds = acceleration_bounds(q[red], qdr_prev, t1 - t0, brake_start - t1,
+                                         problem.duration - brake_start, *limits)
         x = minimise_step(step, build, free0, solver, settings.hooke_jeeves, bounds)
         c = build(np.asarray(x)[None])[0]
         _, force, moment, q_end = step.residuals(c[None])
         q1 = q_end[0]
-        segments.append(Segment(t0, t1, q[red].copy(), c))
-        step_t.append(t1)
-        step_f.append(force[0])
-        step_n.append(moment[0])
-        step_evals.append(step.evaluations)
-        evaluations += step.evaluations
+        out.segments.append(Segment(t0, t1, q[red].copy(), c))
+        out.record_t.append(t1)
+        out.record_force.append(force[0])
+        out.record_moment.append(moment[0])
+        out.record_evaluations.append(step.evaluations)
         coeffs = c
-        qdr_prev = segments[-1].end_state()[1]
-        knot_t.append(t1)
-        knot_q.append(q1)
+        qdr_prev = out.segments[-1].end_state()[1]
+        out.knot_t.append(t1)
+        out.knot_q.append(q1)
         q = q1
-    t, qs, qd, qdd = _sample(problem, path, resolver, segments, np.array(knot_t), np.array(knot_q))
+    return out
+
+
+def _report_jumps(problem: PlanningProblem, path, resolver: Resolver, steps: _Steps, boundaries: np.ndarray,
+                  end_velocity: np.ndarray) -> list[Jump]:
+    """``report``'s velocity jumps: at each step start (the start included) and the stop at T."""
+    segments, knot_q = steps.segments, steps.knot_q
+    r_count = len(resolver.split.redundant)
+    jumps = []
+    v_at = path.evaluate(boundaries[:-1])[1]
+    for j, seg in enumerate(segments):
+        t_j = seg.start
+        q_j = np.array(knot_q[j])
+        before_r = np.zeros(r_count) if j == 0 else segments[j - 1].end_state()[1]
+        after_r = seg.evaluate(t_j)[1][0]
+        before = resolver.velocities(q_j[None], v_at[j][None], before_r[None])[0]
+        after = resolver.velocities(q_j[None], v_at[j][None], after_r[None])[0]
+        if np.max(np.abs(after - before)) > 1e-12:
+            jumps.append(jump_at(problem, t_j, q_j, before, after))
+    if segments and np.max(np.abs(segments[-1].end_state()[1])) > 0.0:
+        jumps.append(jump_at(problem, problem.duration, np.array(knot_q[-1]), end_velocity,
+                             np.zeros_like(end_velocity)))
+    return jumps
+
+
+def _acceleration_step_note(steps_q: tuple[AccelerationStep, ...]) -> str:
+    largest = max(steps_q, key=lambda s: s.size)
+    force_step = max(float(np.linalg.norm(s.force_after - s.force_before)) for s in steps_q)
+    return (f"joint accelerations step at {len(steps_q)} step boundaries (velocities are continuous): largest "
+            f"step {largest.size:.4g} rad/s^2 (m/s^2 for a prismatic joint) at t = {largest.time:.4g} s, largest "
+            f"base-force step {force_step:.4g} N; a trajectory point at a boundary carries the value just after it, "
+            "for the accelerations and the base wrench alike")
+
+
+def plan_stepwise(problem: PlanningProblem, objective: Objective, method: str) -> Plan:
+    """Plan with the per-step scheme; ``method`` is ``"report"`` or ``"local"``."""
+    started = time.perf_counter()
+    path = problem.path()
+    resolver = problem.resolver()
+    continuous = method == "local"
+    boundaries, brake_start = step_boundaries(problem, continuous)
+    steps = _optimise_steps(problem, path, resolver, objective.weights, method, boundaries, brake_start)
+    t, qs, qd, qdd = _sample(problem, path, resolver, steps.segments, np.array(steps.knot_t), np.array(steps.knot_q))
     jumps, notes = [], []
+    steps_q = acceleration_steps(problem, path, resolver, steps.segments, steps.knot_q)
     if not continuous:
-        v_at = path.evaluate(boundaries[:-1])[1]
-        for j, seg in enumerate(segments):
-            t_j = seg.start
-            q_j = np.array(knot_q[j])
-            before_r = np.zeros(r_count) if j == 0 else segments[j - 1].end_state()[1]
-            after_r = seg.evaluate(t_j)[1][0]
-            before = resolver.velocities(q_j[None], v_at[j][None], before_r[None])[0]
-            after = resolver.velocities(q_j[None], v_at[j][None], after_r[None])[0]
-            if np.max(np.abs(after - before)) > 1e-12:
-                jumps.append(jump_at(problem, t_j, q_j, before, after))
-        if segments:
-            end_v = segments[-1].end_state()[1]
-            if np.max(np.abs(end_v)) > 0.0:
-                jumps.append(jump_at(problem, duration, np.array(knot_q[-1]), qd[-1], np.zeros_like(qd[-1])))
+        jumps = _report_jumps(problem, path, resolver, steps, boundaries, qd[-1])
         notes.append(
             f"not executable: the redundant joint velocity jumps at {len(jumps)} instants (step boundaries, "
             "the start, and the stop at T); each jump is an impulse on the base listed in `jumps`"
         )
         jump_times = [j.time for j in jumps]
-        steps_q = tuple(s for s in acceleration_steps(problem, path, resolver, segments, knot_q)
-                        if min(abs(s.time - t_j) for t_j in jump_times) > 1e-9)  # where q̇ happens not to jump
+        steps_q = tuple(s for s in steps_q if min(abs(s.time - t_j) for t_j in jump_times) > 1e-9)  # q̇ continuous
     else:
         notes.append(f"velocity-continuous; braking phase from t = {brake_start:.4g} s brings the arm to rest at T")
-        steps_q = acceleration_steps(problem, path, resolver, segments, knot_q)
         if steps_q:
-            largest = max(steps_q, key=lambda s: s.size)
-            force_step = max(float(np.linalg.norm(s.force_after - s.force_before)) for s in steps_q)
-            notes.append(
-                f"joint accelerations step at {len(steps_q)} step boundaries (velocities are continuous): largest "
-                f"step {largest.size:.4g} rad/s^2 (m/s^2 for a prismatic joint) at t = {largest.time:.4g} s, largest base-force step "
-                f"{force_step:.4g} N; a trajectory point at a boundary carries the value just after it, for the "
-                "accelerations and the base wrench alike"
-            )
-    steps = StepRecord(np.array(step_t), np.array(step_f).reshape(-1, 3), np.array(step_n).reshape(-1, 3),
-                       np.array(step_evals, dtype=int))
-    return assemble(problem, method, cost, weights, t, qs, qd, qdd, started, evaluations, tuple(jumps), steps,
-                    executable=continuous, notes=tuple(notes), combined=combined, acceleration_steps=steps_q)
+            notes.append(_acceleration_step_note(steps_q))
+    return assemble(problem, method, objective, JointMotion(t, qs, qd, qdd), started, evaluations=steps.evaluations,
+                    jumps=tuple(jumps), steps=steps.record(), executable=continuous, notes=tuple(notes),
+                    acceleration_steps=steps_q)
+
+
+def plan_report(problem: PlanningProblem, objective: Objective) -> Plan:
+    """``report``: the report's scheme as printed (every coefficient free per step; not executable)."""
+    return plan_stepwise(problem, objective, "report")
+
+
+def plan_local(problem: PlanningProblem, objective: Objective) -> Plan:
+    """``local``: velocity-continuous steps within the redundant joints' limits, then a braking phase."""
+    return plan_stepwise(problem, objective, "local")

@@ -24,13 +24,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..cost import CostWeights
-from ..errors import InfeasibleTiming, JointLimitViolation, PlanningError
-from ..path.phase_plane_law import PhasePlaneLaw
-from ..problem import PlanningProblem
-from .barrier import BarrierResult, SolverFailure, minimise
-from .coefficients import PathCoefficients, RedundantPath, end_dense, path_coefficients
-from .phase_plane import IntegralCost, Limits, SegmentMaps, TimingProgram, build_bounds, wrench_bound
+from base_reaction_planner.core.cost import CostWeights
+from base_reaction_planner.core.errors import InfeasibleTiming, JointLimitViolation, PlanningError
+from base_reaction_planner.core.timing.phase_plane_law import PhasePlaneLaw
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.timing.barrier import BarrierResult, SolverFailure, solve_barrier
+from base_reaction_planner.core.timing.coefficients import PathCoefficients, RedundantPath, end_dense, path_coefficients
+from base_reaction_planner.core.timing.program import IntegralCost, Limits, SegmentMaps, TimingProgram, build_bounds, wrench_bound
 
 OPTIMAL_SEGMENTS = 400
 """Grid of ``optimal``: J within about 1e-5 relative of the continuous optimum on the report's example."""
@@ -138,7 +138,7 @@ def _phase_one(setup: _Setup, beta0: np.ndarray, duration: float | None) -> tupl
     program = TimingProgram(setup.s, setup.maps, scaled, "peak")
     p0 = 1.05 * max((float(b.scaled_ratios(beta0).max()) for b in scaled if b.scaled_ratios(beta0).size),
                     default=0.0) + 1e-9
-    result = minimise(program, program.join(beta0, p0), duration, rtol=1e-10,
+    result = solve_barrier(program, program.join(beta0, p0), duration, rtol=1e-10,
                       stop=lambda z: z[-1] < 1.0 - PHASE_ONE_MARGIN)
     beta, _ = program.split(result.z)
     return (beta if _ratio(setup.bounds, beta) < 1.0 else None), result
@@ -226,7 +226,7 @@ def _free_start(setup: _Setup) -> np.ndarray:
 
 def _run(program: TimingProgram, z0: np.ndarray, duration: float | None) -> BarrierResult:
     try:
-        return minimise(program, z0, duration, rtol=RTOL)
+        return solve_barrier(program, z0, duration, rtol=RTOL)
     except SolverFailure as exc:
         raise TimingSolverError(f"timing solver failed: {exc}") from None
 
@@ -273,3 +273,11 @@ def solve_time_optimal(problem: PlanningProblem, redundant: RedundantPath | None
                        segments: int = PEAK_SEGMENTS) -> TimingSolution:
     """The shortest rest-to-rest motion along the path within |s̈|, base-wrench and joint limits."""
     return _time_optimal(_Setup(problem, segments, redundant))
+
+
+def shortest_law(problem: PlanningProblem, redundant: RedundantPath | None = None) -> TimingSolution:
+    """:func:`solve_time_optimal`, retried on a grid twice as fine if the solver fails on the first."""
+    try:
+        return solve_time_optimal(problem, redundant)
+    except TimingSolverError:
+        return solve_time_optimal(problem, redundant, segments=2 * PEAK_SEGMENTS)

@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import SingularPath
-from .model.kinematics import jacobian
+from base_reaction_planner.core.errors import SingularPath
+from base_reaction_planner.core.model.kinematics import jacobian
 
 POSITION_RESIDUAL = 5e-4
 VELOCITY_RESIDUAL = 0.1

@@ -34,8 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.chain import NO_LIMIT
-from .coefficients import PathCoefficients
+from base_reaction_planner.core.timing.coefficients import PathCoefficients
 
 
 @dataclass(frozen=True)
@@ -162,11 +161,6 @@ class Limits:
     joint_names: tuple[str, ...] = ()
 
 
-def _finite(values) -> np.ndarray:
-    values = np.asarray(values, dtype=float)
-    return np.isfinite(values) & (values < NO_LIMIT)
-
-
 def build_bounds(coef: PathCoefficients, maps: SegmentMaps, limits: Limits) -> list:
     """The limit rows along the grid: s̈, base force, base moment, joint speed, acceleration, effort."""
     n = maps.left.shape[0]
@@ -179,7 +173,7 @@ def build_bounds(coef: PathCoefficients, maps: SegmentMaps, limits: Limits) -> l
     wa, wb, wc = coef.wrench_a, coef.wrench_b, coef.wrench_c
     for label, cols, limit in (("base force", slice(0, 3), limits.max_base_force),
                                ("base moment", slice(3, 6), limits.max_base_moment)):
-        if _finite(limit):
+        if np.isfinite(limit):
             gain, offset, seg, at = _end_maps(wa[:, cols], wb[:, cols], wc[:, cols], maps)
             bounds.append(Bound(label, seg, gain, offset, np.full(seg.size, float(limit)), at))
     names = limits.joint_names or tuple(f"joint {j + 1}" for j in range(coef.q.shape[1]))
@@ -189,14 +183,14 @@ def build_bounds(coef: PathCoefficients, maps: SegmentMaps, limits: Limits) -> l
         if limit is None:
             continue
         limit = np.asarray(limit, dtype=float)
-        for j in np.flatnonzero(_finite(limit)):
+        for j in np.flatnonzero(np.isfinite(limit)):
             gain, offset, seg, at = _end_maps(a[:, j:j + 1], b[:, j:j + 1], c[:, j:j + 1], maps)
             bounds.append(Bound(label, seg, gain, offset, np.full(seg.size, limit[j]), at,
                                 names=(names[j],) * seg.size))
     if limits.joint_velocity is not None:
         vmax = np.asarray(limits.joint_velocity, dtype=float)
         inner = np.arange(1, n)
-        for j in np.flatnonzero(_finite(vmax)):
+        for j in np.flatnonzero(np.isfinite(vmax)):
             weight = coef.dq[inner, j] ** 2
             keep = weight > 0.0
             if keep.any():

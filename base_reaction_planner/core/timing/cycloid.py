@@ -36,8 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ..errors import InfeasibleTiming, InvalidRequest
-from .timing import check_duration
+from base_reaction_planner.core.errors import InfeasibleTiming, InvalidRequest
+from base_reaction_planner.core.timing.law import check_duration
 
 C_STAR = (np.sqrt(3.0) - 1.0) / 2.0
 """The c at which h(c) = √(1 − c²)(2 + c) peaks."""

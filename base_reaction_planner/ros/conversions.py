@@ -3,16 +3,18 @@
 Everything here is free of node state, so it can be tested without DDS:
 
 * :func:`resolve_request` turns a ``PlanPointToPoint`` request plus the
-  node's current parameter values (and the latest ``joint_states`` message, if
-  any) into a :class:`~base_reaction_planner.core.problem.PlanningProblem`,
-  the method and the cost case, applying the rule "a zero or empty field means
-  the parameter's value" and checking every field.
+  node's current configuration (its parameters and arm) and the latest
+  ``joint_states`` message, if any, into a
+  :class:`~base_reaction_planner.core.problem.PlanningProblem`, the method
+  and the cost case, applying the rule "a zero or empty field means the
+  parameter's value" and checking every field.
 * :func:`joint_trajectory` and :func:`base_wrenches` build the
   ``trajectory_msgs/JointTrajectory`` and the ``geometry_msgs/WrenchStamped``
   list of a :class:`~base_reaction_planner.core.plan.Plan`.
 * :func:`executability` says whether ros2_control's JointTrajectoryController
   would accept the trajectory as is, and why not.
-* :func:`fill_response` fills a response from a plan and its baseline;
+* :func:`fill_response` fills a response from a plan and its baseline
+  (:class:`~base_reaction_planner.core.planner.PlanResult`);
   :func:`error_code` maps a core error onto the service's constants.
 
 The trajectory follows the JointTrajectoryController's rules: joint names from
@@ -27,20 +29,23 @@ without an effort command interface rejects a trajectory with efforts.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from builtin_interfaces.msg import Duration, Time
 from geometry_msgs.msg import WrenchStamped
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from .core import config, cost as cost_module, planner
-from .core.errors import InvalidRequest, InvalidStartState, PlanningError
-from .core.path.timing import TIMING_LAWS
-from .core.plan import Plan
-from .core.problem import PlanningProblem
-from .core.task import POSITION, TASKS
-from .core.timing.planning import check_timing
+from base_reaction_planner.core.cost import COST_CASES
+from base_reaction_planner.core.errors import InvalidRequest, InvalidStartState, PlanningError
+from base_reaction_planner.core.methods.registry import METHODS
+from base_reaction_planner.core.plan import Plan
+from base_reaction_planner.core.planner import PlanResult
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.task import POSITION, TASKS
+from base_reaction_planner.core.timing.law import TIMING_LAWS
+from base_reaction_planner.core.timing.timed_plan import check_timing
+from base_reaction_planner.parameters import Configuration
 
 FLOAT_EPSILON = float(np.finfo(np.float32).eps)
 """``std::numeric_limits<float>::epsilon()``: the JointTrajectoryController (Jazzy)
@@ -113,7 +118,7 @@ class ResolvedRequest:
     trajectory_efforts: bool = True  # fill JointTrajectoryPoint.effort
 
 
-def _finite(name: str, values) -> None:
+def _require_finite(name: str, values) -> None:
     values = [float(v) for v in values]
     if not all(math.isfinite(v) for v in values):
         shown = values[0] if len(values) == 1 else values
@@ -123,7 +128,7 @@ def _finite(name: str, values) -> None:
 def _time_field(name: str, value: float, params: dict, unit: str) -> float:
     """A request duration/acceleration/step: 0 → the parameter, < 0 → error."""
     value = float(value)
-    _finite(name, [value])
+    _require_finite(name, [value])
     if value < 0.0:
         raise InvalidRequest(
             f'{name} must be > 0 {unit} (0 means the parameter, {params[name]:g} {unit}), got {value:g}')
@@ -164,7 +169,7 @@ def _task_fields(request, params: dict) -> tuple[str, np.ndarray | None]:
         raise InvalidRequest(f"unknown task {task!r}; known tasks: {', '.join(TASKS)}")
     o = request.goal_orientation
     quaternion = [float(o.x), float(o.y), float(o.z), float(o.w)]
-    _finite('goal_orientation', quaternion)
+    _require_finite('goal_orientation', quaternion)
     if task == POSITION:
         if quaternion not in UNUSED_ORIENTATIONS:
             raise InvalidRequest(
@@ -174,30 +179,29 @@ def _task_fields(request, params: dict) -> tuple[str, np.ndarray | None]:
     return task, (None if quaternion == UNUSED_ORIENTATIONS[0] else np.array(quaternion))
 
 
-def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
+def resolve_request(request, configuration: Configuration, joint_state=None) -> ResolvedRequest:
     """The planning problem, method and cost a request asks for.
 
-    ``params`` is the flat dict of all parameter values (``config.PARAMETERS``
-    names); ``joint_state`` the latest sensor_msgs/JointState or ``None``.
-    Raises :class:`~base_reaction_planner.core.errors.PlanningError`
-    subclasses (``InvalidRequest``, ``InvalidStartState``) for bad fields.
+    ``configuration``: the node's parameters and arm; ``joint_state`` the
+    latest sensor_msgs/JointState or ``None``. Raises
+    :class:`~base_reaction_planner.core.errors.PlanningError` subclasses
+    (``InvalidRequest``, ``InvalidStartState``) for bad fields.
     """
-    chain = config.build_chain(params)
-    names = chain.joint_names
+    params, names = configuration.params, configuration.chain.joint_names
     start_values = [float(v) for v in request.start_positions]
-    _finite('start_positions', start_values or [0.0])
+    _require_finite('start_positions', start_values or [0.0])
     goal = [float(request.goal.x), float(request.goal.y), float(request.goal.z)]
-    _finite('goal', goal)
+    _require_finite('goal', goal)
     duration = _time_field('duration', request.duration, params, 's')
     max_acceleration = _time_field('max_acceleration', request.max_acceleration, params, 'm/s^2')
     time_step = _time_field('time_step', request.time_step, params, 's')
 
     cost = request.cost or params['cost']
-    if cost not in cost_module.COST_CASES:
-        raise InvalidRequest(f"unknown cost {cost!r}; known costs: {', '.join(cost_module.COST_CASES)}")
+    if cost not in COST_CASES:
+        raise InvalidRequest(f"unknown cost {cost!r}; known costs: {', '.join(COST_CASES)}")
     method = request.method or params['method']
-    if method not in planner.METHODS:
-        raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(planner.METHODS)}")
+    if method not in METHODS:
+        raise InvalidRequest(f"unknown method {method!r}; known methods: {', '.join(METHODS)}")
     timing = request.timing or params['timing']
     if timing not in TIMING_LAWS:
         raise InvalidRequest(f"unknown timing {timing!r}; known timings: {', '.join(TIMING_LAWS)}")
@@ -218,14 +222,10 @@ def resolve_request(request, params: dict, joint_state=None) -> ResolvedRequest:
         start, source = start_from_joint_state(joint_state, names), 'joint_states'
     else:
         start, source = np.array(params['start_positions'], dtype=float), 'parameter'
-    if goal == [0.0, 0.0, 0.0]:
-        goal = list(params['goal'])
-
-    settings = replace(config.build_settings(params, time_step), timing=timing, max_base_force=max_base_force,
-                       max_base_moment=max_base_moment)
-    problem = PlanningProblem(chain, start, np.array(goal), duration, max_acceleration,
-                              tuple(params['robot.redundant_joints']), settings, task=task,
-                              goal_orientation=goal_orientation, max_angular_acceleration=max_angular_acceleration)
+    problem = configuration.problem(
+        start, None if goal == [0.0, 0.0, 0.0] else goal, duration=duration, max_acceleration=max_acceleration,
+        time_step=time_step, timing=timing, max_base_force=max_base_force, max_base_moment=max_base_moment, task=task,
+        goal_orientation=goal_orientation, max_angular_acceleration=max_angular_acceleration)
     return ResolvedRequest(problem, method, cost, source, bool(params['trajectory_efforts']))
 
 
@@ -326,13 +326,13 @@ def restamp(wrenches, start_ns: int) -> list[WrenchStamped]:
     return out
 
 
-def fill_response(response, resolved: ResolvedRequest, plan: Plan, baseline: Plan | None,
-                  planning_time: float, baseline_error: str = ''):
+def fill_response(response, resolved: ResolvedRequest, result: PlanResult):
     """Fill a successful PlanPointToPoint response from a plan and its ``fixed`` baseline.
 
-    ``baseline`` None (the baseline failed: ``baseline_error`` says why)
-    leaves the baseline figures NaN.
+    A failed baseline (``result.baseline`` None; ``result.baseline_error``
+    says why) leaves the baseline figures NaN.
     """
+    plan, baseline, planning_time = result.plan, result.baseline, result.planning_time
     start = resolved.problem.start_positions
     response.success = True
     response.error_code = int(response.SUCCESS)
@@ -371,7 +371,7 @@ def fill_response(response, resolved: ResolvedRequest, plan: Plan, baseline: Pla
                      f'peak |N0| {baseline.summary.peak_moment:.6g} N m, '
                      f'cost integral {baseline.summary.cost_integral:.6g}')
     else:
-        parts.append(f'baseline (fixed) failed: {baseline_error}')
+        parts.append(f'baseline (fixed) failed: {result.baseline_error}')
     if executable:
         parts.append('executable')
     else:

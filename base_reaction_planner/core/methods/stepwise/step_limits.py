@@ -14,7 +14,7 @@ limit of the redundant joint j is an interval of c₁ⱼ:
   cubic — stays within [lower, upper]. That reach is strictly increasing
   and piecewise quadratic in the end speed, so each bound is a closed-form root.
 
-Limits at or beyond ±1e8 count as none, as elsewhere. The non-redundant
+Infinite limits are none, as elsewhere. The non-redundant
 joints follow from IK and are checked on the finished plan only.
 """
 
@@ -22,12 +22,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.chain import NO_LIMIT
-
-
-def _finite(values: np.ndarray) -> np.ndarray:
-    values = np.asarray(values, dtype=float)
-    return np.where(np.abs(values) >= NO_LIMIT, np.sign(values) * np.inf, values)
 
 
 def _end_speed_reaching(target: np.ndarray, slope: float, acceleration: np.ndarray) -> np.ndarray:
@@ -46,8 +40,8 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
     what it can undo), one value between the conflicting bounds is returned (lo = hi): the step
     does what it can, and the finished plan's limit check has the last word.
     """
-    lower, upper = _finite(lower), _finite(upper)
-    velocity, acceleration = np.abs(_finite(velocity)), np.abs(_finite(acceleration))
+    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    velocity, acceleration = np.abs(velocity), np.abs(acceleration)
     speed = np.minimum(velocity, acceleration * (brake_length / 1.5 + max(time_to_brake, 0.0)))
     lo = np.maximum(-acceleration, (-speed - qd0) / dt)
     hi = np.minimum(acceleration, (speed - qd0) / dt)

@@ -1,8 +1,7 @@
-"""The baselines every optimised plan is compared with.
+"""The ``pinv`` baseline: least-norm joint velocities q̇ = J⁺ v (Moore–Penrose) along the path.
 
-* ``fixed``: q_r held at its start value; q_n from exact IK (redundancy unused).
-* ``pinv``: q̇ = J⁺ v (Moore–Penrose, least joint-velocity norm); q_r integrated
-  by RK4 on the output grid, q_n from exact IK, q̇ = J⁺v exactly at every sample.
+q_r is integrated by RK4 on the output grid, q_n from exact IK, and q̇ = J⁺v
+exactly at every sample: the textbook redundancy resolution, blind to the base.
 """
 
 from __future__ import annotations
@@ -11,28 +10,15 @@ import time
 
 import numpy as np
 
-from ..cost import CostWeights
-from ..errors import SingularPath
-from ..model.kinematics import chain_frames
-from ..plan import Plan, assemble
-from ..problem import PlanningProblem
+from base_reaction_planner.core.cost import Objective
+from base_reaction_planner.core.errors import SingularPath
+from base_reaction_planner.core.model.kinematics import chain_frames
+from base_reaction_planner.core.plan import JointMotion, Plan, assemble
+from base_reaction_planner.core.problem import PlanningProblem
 
 PINV_SUBSTEPS = 2
 """RK4 steps per output interval for the ``pinv`` redundant-joint integration."""
 
-def plan_fixed(problem: PlanningProblem, weights: CostWeights, cost: str, combined: CostWeights | None = None) -> Plan:
-    """Redundant joints held still: q̇_r = 0."""
-    started = time.perf_counter()
-    path, resolver = problem.path(), problem.resolver()
-    red = list(resolver.split.redundant)
-    t = problem.sample_times()
-    r, v, a = path.evaluate(t)
-    qr = np.tile(problem.start_positions[red], (t.size, 1))
-    q = resolver.track(t, r, qr, problem.start_positions)
-    zero = np.zeros_like(qr)
-    qd = resolver.velocities(q, v, zero)
-    qdd = resolver.accelerations(q, qd, a, zero)
-    return assemble(problem, "fixed", cost, weights, t, q, qd, qdd, started, 0, combined=combined)
 
 def pinv_rates(problem: PlanningProblem, q: np.ndarray, v: np.ndarray, vdot: np.ndarray | None = None):
     """(q̇, q̈) of q̇ = J⁺ v for batches q (N, m), v (N, n) (n: the task's rows); q̈ = d/dt(J⁺v) when vdot is given."""
@@ -52,7 +38,8 @@ def pinv_rates(problem: PlanningProblem, q: np.ndarray, v: np.ndarray, vdot: np.
     qdd = (np.swapaxes(jd, 1, 2) @ y + jt @ ydot)[:, :, 0]
     return qd, qdd
 
-def plan_pinv(problem: PlanningProblem, weights: CostWeights, cost: str, combined: CostWeights | None = None) -> Plan:
+
+def plan_pinv(problem: PlanningProblem, objective: Objective) -> Plan:
     """Least-norm joint velocities q̇ = J⁺ v along the path.
 
     The whole joint vector is integrated by RK4 (``PINV_SUBSTEPS`` per output
@@ -93,4 +80,4 @@ def plan_pinv(problem: PlanningProblem, weights: CostWeights, cost: str, combine
     qd_full, qdd_full = pinv_rates(problem, q, v, a)
     qd = resolver.velocities(q, v, qd_full[:, red])
     qdd = resolver.accelerations(q, qd, a, qdd_full[:, red])
-    return assemble(problem, "pinv", cost, weights, t, q, qd, qdd, started, 0, combined=combined)
+    return assemble(problem, "pinv", objective, JointMotion(t, q, qd, qdd), started)
