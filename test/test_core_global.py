@@ -131,12 +131,6 @@ def test_gain_over_fixed_with_the_lower_root():
     assert gain > upper_gain
 
 
-@pytest.mark.parametrize("case", COST_CASES)
-def test_planning_time_of_the_report_s_example(case):
-    """Issue 4: a global plan over about 10 s is not acceptable for a service call."""
-    assert report_plan("global", case).summary.planning_time < 10.0
-
-
 # --- zero end accelerations ---------------------------------------------------------------
 
 

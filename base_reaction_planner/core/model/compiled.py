@@ -45,13 +45,169 @@ def _cross(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-def _kernel(rot, org, axes, points, tool, node, jn_inv, jr, v, a, qdr, qddr, q, rev, red, non,
-            masses, coms, inertias, gravity, out):
-    """Fill ``out`` (rows, 6 + 4m) with [F₀, N₀, q, q̇, q̈, τ] per row; see the module docstring."""
-    rows = node.shape[0]
+def _joint_velocities(n, k, jn_inv, jr, v, qdr, red, non, qd, rhs):
+    """Eq. (19) at node n, rate row k: q̇_n = J_n⁻¹ (v − J_r q̇_r), into ``qd``."""
+    nr, nn = red.shape[0], non.shape[0]
+    for i in range(nr):
+        qd[red[i]] = qdr[k, i]
+    for d in range(3):
+        total = v[n, d]
+        for i in range(nr):
+            total -= jr[n, d, i] * qdr[k, i]
+        rhs[d] = total
+    for i in range(nn):
+        qd[non[i]] = jn_inv[n, i, 0] * rhs[0] + jn_inv[n, i, 1] * rhs[1] + jn_inv[n, i, 2] * rhs[2]
+
+
+def _forward_recursion(n, axes, org, rev, qd, qdd, w, wd, vel, acc):
+    """Angular velocity ω, its rate ω̇, and the joint-frame origins' velocity and acceleration, base outwards
+    (row i + 1: after joint i), at node n for rates (q̇, q̈)."""
     m = axes.shape[1]
-    nr = red.shape[0]
-    nn = non.shape[0]
+    for d in range(3):
+        w[0, d] = 0.0
+        wd[0, d] = 0.0
+        vel[0, d] = 0.0
+        acc[0, d] = 0.0
+    for i in range(m):
+        z0, z1, z2 = axes[n, i, 0], axes[n, i, 1], axes[n, i, 2]
+        l0 = org[n, i + 1, 0] - org[n, i, 0]
+        l1 = org[n, i + 1, 1] - org[n, i, 1]
+        l2 = org[n, i + 1, 2] - org[n, i, 2]
+        p0, p1, p2 = w[i, 0], w[i, 1], w[i, 2]
+        c0, c1, c2 = _cross(p0, p1, p2, l0, l1, l2)
+        e0, e1, e2 = _cross(wd[i, 0], wd[i, 1], wd[i, 2], l0, l1, l2)
+        f0, f1, f2 = _cross(p0, p1, p2, c0, c1, c2)
+        vel[i + 1, 0] = vel[i, 0] + c0
+        vel[i + 1, 1] = vel[i, 1] + c1
+        vel[i + 1, 2] = vel[i, 2] + c2
+        acc[i + 1, 0] = acc[i, 0] + e0 + f0
+        acc[i + 1, 1] = acc[i, 1] + e1 + f1
+        acc[i + 1, 2] = acc[i, 2] + e2 + f2
+        g0, g1, g2 = _cross(p0, p1, p2, z0 * qd[i], z1 * qd[i], z2 * qd[i])
+        if rev[i]:
+            w[i + 1, 0] = p0 + z0 * qd[i]
+            w[i + 1, 1] = p1 + z1 * qd[i]
+            w[i + 1, 2] = p2 + z2 * qd[i]
+            wd[i + 1, 0] = wd[i, 0] + z0 * qdd[i] + g0
+            wd[i + 1, 1] = wd[i, 1] + z1 * qdd[i] + g1
+            wd[i + 1, 2] = wd[i, 2] + z2 * qdd[i] + g2
+        else:
+            w[i + 1, 0], w[i + 1, 1], w[i + 1, 2] = p0, p1, p2
+            wd[i + 1, 0], wd[i + 1, 1], wd[i + 1, 2] = wd[i, 0], wd[i, 1], wd[i, 2]
+            vel[i + 1, 0] += z0 * qd[i]
+            vel[i + 1, 1] += z1 * qd[i]
+            vel[i + 1, 2] += z2 * qd[i]
+            acc[i + 1, 0] += 2.0 * g0 + z0 * qdd[i]
+            acc[i + 1, 1] += 2.0 * g1 + z1 * qdd[i]
+            acc[i + 1, 2] += 2.0 * g2 + z2 * qdd[i]
+
+
+def _joint_accelerations(n, k, tool, a, jn_inv, jr, qddr, red, non, w, wd, acc, qdd, rhs):
+    """Eq. (20) at node n, rate row k: q̈_n = J_n⁻¹ (v̇ − J̇q̇ − J_r q̈_r), J̇q̇ the tool point's acceleration of
+    the recursion run with q̈ = 0; into ``qdd``."""
+    m = w.shape[0] - 1
+    nr, nn = red.shape[0], non.shape[0]
+    s0, s1, s2 = tool[n, 0], tool[n, 1], tool[n, 2]
+    t0, t1, t2 = _cross(w[m, 0], w[m, 1], w[m, 2], s0, s1, s2)
+    u0, u1, u2 = _cross(w[m, 0], w[m, 1], w[m, 2], t0, t1, t2)
+    x0, x1, x2 = _cross(wd[m, 0], wd[m, 1], wd[m, 2], s0, s1, s2)
+    rhs[0] = a[n, 0] - (acc[m, 0] + x0 + u0)
+    rhs[1] = a[n, 1] - (acc[m, 1] + x1 + u1)
+    rhs[2] = a[n, 2] - (acc[m, 2] + x2 + u2)
+    for i in range(nr):
+        qdd[red[i]] = qddr[k, i]
+        for d in range(3):
+            rhs[d] -= jr[n, d, i] * qddr[k, i]
+    for i in range(nn):
+        qdd[non[i]] = jn_inv[n, i, 0] * rhs[0] + jn_inv[n, i, 1] * rhs[1] + jn_inv[n, i, 2] * rhs[2]
+
+
+def _body_wrenches(n, rot, org, coms, masses, inertias, gravity, w, wd, acc, force, moment):
+    """Newton–Euler per body at node n: F = m (a_c − g), and the moment of F about the base origin plus
+    I ω̇ + ω × I ω (about the centre of mass), base frame."""
+    m = masses.shape[0]
+    for i in range(m):
+        b = i + 1
+        r00, r01, r02 = rot[n, b, 0, 0], rot[n, b, 0, 1], rot[n, b, 0, 2]
+        r10, r11, r12 = rot[n, b, 1, 0], rot[n, b, 1, 1], rot[n, b, 1, 2]
+        r20, r21, r22 = rot[n, b, 2, 0], rot[n, b, 2, 1], rot[n, b, 2, 2]
+        h0, h1, h2 = coms[i, 0], coms[i, 1], coms[i, 2]
+        s0 = r00 * h0 + r01 * h1 + r02 * h2
+        s1 = r10 * h0 + r11 * h1 + r12 * h2
+        s2 = r20 * h0 + r21 * h1 + r22 * h2
+        p0, p1, p2 = w[b, 0], w[b, 1], w[b, 2]
+        t0, t1, t2 = _cross(p0, p1, p2, s0, s1, s2)
+        u0, u1, u2 = _cross(p0, p1, p2, t0, t1, t2)
+        x0, x1, x2 = _cross(wd[b, 0], wd[b, 1], wd[b, 2], s0, s1, s2)
+        mass = masses[i]
+        fx = mass * (acc[b, 0] + x0 + u0 - gravity[0])
+        fy = mass * (acc[b, 1] + x1 + u1 - gravity[1])
+        fz = mass * (acc[b, 2] + x2 + u2 - gravity[2])
+        # I ω and I ω̇ in the base frame as R (I_body (Rᵀ ·))
+        bw0 = r00 * p0 + r10 * p1 + r20 * p2
+        bw1 = r01 * p0 + r11 * p1 + r21 * p2
+        bw2 = r02 * p0 + r12 * p1 + r22 * p2
+        q0, q1, q2 = wd[b, 0], wd[b, 1], wd[b, 2]
+        ba0 = r00 * q0 + r10 * q1 + r20 * q2
+        ba1 = r01 * q0 + r11 * q1 + r21 * q2
+        ba2 = r02 * q0 + r12 * q1 + r22 * q2
+        iw0 = inertias[i, 0, 0] * bw0 + inertias[i, 0, 1] * bw1 + inertias[i, 0, 2] * bw2
+        iw1 = inertias[i, 1, 0] * bw0 + inertias[i, 1, 1] * bw1 + inertias[i, 1, 2] * bw2
+        iw2 = inertias[i, 2, 0] * bw0 + inertias[i, 2, 1] * bw1 + inertias[i, 2, 2] * bw2
+        ia0 = inertias[i, 0, 0] * ba0 + inertias[i, 0, 1] * ba1 + inertias[i, 0, 2] * ba2
+        ia1 = inertias[i, 1, 0] * ba0 + inertias[i, 1, 1] * ba1 + inertias[i, 1, 2] * ba2
+        ia2 = inertias[i, 2, 0] * ba0 + inertias[i, 2, 1] * ba1 + inertias[i, 2, 2] * ba2
+        sp0 = r00 * iw0 + r01 * iw1 + r02 * iw2
+        sp1 = r10 * iw0 + r11 * iw1 + r12 * iw2
+        sp2 = r20 * iw0 + r21 * iw1 + r22 * iw2
+        g0, g1, g2 = _cross(p0, p1, p2, sp0, sp1, sp2)
+        n0 = r00 * ia0 + r01 * ia1 + r02 * ia2 + g0
+        n1 = r10 * ia0 + r11 * ia1 + r12 * ia2 + g1
+        n2 = r20 * ia0 + r21 * ia1 + r22 * ia2 + g2
+        c0 = org[n, b, 0] + s0
+        c1 = org[n, b, 1] + s1
+        c2 = org[n, b, 2] + s2
+        k0, k1, k2 = _cross(c0, c1, c2, fx, fy, fz)
+        force[i, 0], force[i, 1], force[i, 2] = fx, fy, fz
+        moment[i, 0], moment[i, 1], moment[i, 2] = k0 + n0, k1 + n1, k2 + n2
+
+
+def _base_wrench_and_efforts(n, k, axes, points, rev, force, moment, out):
+    """Backward sums at node n: what body i and those outboard of it carry (moments about the base origin);
+    joint i's effort is their projection on its axis, the base wrench minus their total. Into row k of out."""
+    m = force.shape[0]
+    f0 = f1 = f2 = 0.0 * force[0, 0]
+    m0 = m1 = m2 = 0.0 * force[0, 0]
+    for i in range(m - 1, -1, -1):
+        f0 += force[i, 0]
+        f1 += force[i, 1]
+        f2 += force[i, 2]
+        m0 += moment[i, 0]
+        m1 += moment[i, 1]
+        m2 += moment[i, 2]
+        z0, z1, z2 = axes[n, i, 0], axes[n, i, 1], axes[n, i, 2]
+        if rev[i]:
+            j0, j1, j2 = _cross(points[n, i, 0], points[n, i, 1], points[n, i, 2], f0, f1, f2)
+            out[k, 6 + 3 * m + i] = z0 * (m0 - j0) + z1 * (m1 - j1) + z2 * (m2 - j2)
+        else:
+            out[k, 6 + 3 * m + i] = z0 * f0 + z1 * f1 + z2 * f2
+    out[k, 0], out[k, 1], out[k, 2] = -f0, -f1, -f2
+    out[k, 3], out[k, 4], out[k, 5] = -m0, -m1, -m2
+
+
+def _kernel(frames, path, rates, joints, bodies, out):
+    """Fill ``out`` (rows, 6 + 4m) with [F₀, N₀, q, q̇, q̈, τ] per row; see the module docstring.
+
+    ``frames`` = (rotations, origins, axes, joint points, tool offsets) per node; ``path`` = (J_n⁻¹, J_r,
+    v, v̇) per node; ``rates`` = (node of each row, q̇_r, q̈_r per row, q per node); ``joints`` = (revolute
+    flags, redundant and non-redundant indices); ``bodies`` = (masses, centres of mass, inertias, gravity).
+    """
+    rot, org, axes, points, tool = frames
+    jn_inv, jr, v, a = path
+    node, qdr, qddr, q = rates
+    rev, red, non = joints
+    masses, coms, inertias, gravity = bodies
+    m = axes.shape[1]
     dtype = out.dtype
     qd = np.zeros(m, dtype)
     qdd = np.zeros(m, dtype)
@@ -62,135 +218,16 @@ def _kernel(rot, org, axes, points, tool, node, jn_inv, jr, v, a, qdr, qddr, q, 
     force = np.zeros((m, 3), dtype)
     moment = np.zeros((m, 3), dtype)
     rhs = np.zeros(3, dtype)
-    for k in range(rows):
+    for k in range(node.shape[0]):
         n = node[k]
-        # eq. (19): q̇_n = J_n⁻¹ (v − J_r q̇_r)
-        for i in range(nr):
-            qd[red[i]] = qdr[k, i]
-        for d in range(3):
-            total = v[n, d]
-            for i in range(nr):
-                total -= jr[n, d, i] * qdr[k, i]
-            rhs[d] = total
-        for i in range(nn):
-            qd[non[i]] = jn_inv[n, i, 0] * rhs[0] + jn_inv[n, i, 1] * rhs[1] + jn_inv[n, i, 2] * rhs[2]
+        _joint_velocities(n, k, jn_inv, jr, v, qdr, red, non, qd, rhs)
         for i in range(m):
             qdd[i] = 0.0
-        for rate_pass in range(2):  # 1: q̈ = 0 for J̇q̇; 2: with q̈ of eq. (20)
-            for d in range(3):
-                w[0, d] = 0.0
-                wd[0, d] = 0.0
-                vel[0, d] = 0.0
-                acc[0, d] = 0.0
-            for i in range(m):
-                z0, z1, z2 = axes[n, i, 0], axes[n, i, 1], axes[n, i, 2]
-                l0 = org[n, i + 1, 0] - org[n, i, 0]
-                l1 = org[n, i + 1, 1] - org[n, i, 1]
-                l2 = org[n, i + 1, 2] - org[n, i, 2]
-                p0, p1, p2 = w[i, 0], w[i, 1], w[i, 2]
-                c0, c1, c2 = _cross(p0, p1, p2, l0, l1, l2)
-                e0, e1, e2 = _cross(wd[i, 0], wd[i, 1], wd[i, 2], l0, l1, l2)
-                f0, f1, f2 = _cross(p0, p1, p2, c0, c1, c2)
-                vel[i + 1, 0] = vel[i, 0] + c0
-                vel[i + 1, 1] = vel[i, 1] + c1
-                vel[i + 1, 2] = vel[i, 2] + c2
-                acc[i + 1, 0] = acc[i, 0] + e0 + f0
-                acc[i + 1, 1] = acc[i, 1] + e1 + f1
-                acc[i + 1, 2] = acc[i, 2] + e2 + f2
-                g0, g1, g2 = _cross(p0, p1, p2, z0 * qd[i], z1 * qd[i], z2 * qd[i])
-                if rev[i]:
-                    w[i + 1, 0] = p0 + z0 * qd[i]
-                    w[i + 1, 1] = p1 + z1 * qd[i]
-                    w[i + 1, 2] = p2 + z2 * qd[i]
-                    wd[i + 1, 0] = wd[i, 0] + z0 * qdd[i] + g0
-                    wd[i + 1, 1] = wd[i, 1] + z1 * qdd[i] + g1
-                    wd[i + 1, 2] = wd[i, 2] + z2 * qdd[i] + g2
-                else:
-                    w[i + 1, 0], w[i + 1, 1], w[i + 1, 2] = p0, p1, p2
-                    wd[i + 1, 0], wd[i + 1, 1], wd[i + 1, 2] = wd[i, 0], wd[i, 1], wd[i, 2]
-                    vel[i + 1, 0] += z0 * qd[i]
-                    vel[i + 1, 1] += z1 * qd[i]
-                    vel[i + 1, 2] += z2 * qd[i]
-                    acc[i + 1, 0] += 2.0 * g0 + z0 * qdd[i]
-                    acc[i + 1, 1] += 2.0 * g1 + z1 * qdd[i]
-                    acc[i + 1, 2] += 2.0 * g2 + z2 * qdd[i]
-            if rate_pass == 0:  # eq. (20): q̈_n = J_n⁻¹ (v̇ − J̇q̇ − J_r q̈_r)
-                s0, s1, s2 = tool[n, 0], tool[n, 1], tool[n, 2]
-                t0, t1, t2 = _cross(w[m, 0], w[m, 1], w[m, 2], s0, s1, s2)
-                u0, u1, u2 = _cross(w[m, 0], w[m, 1], w[m, 2], t0, t1, t2)
-                x0, x1, x2 = _cross(wd[m, 0], wd[m, 1], wd[m, 2], s0, s1, s2)
-                rhs[0] = a[n, 0] - (acc[m, 0] + x0 + u0)
-                rhs[1] = a[n, 1] - (acc[m, 1] + x1 + u1)
-                rhs[2] = a[n, 2] - (acc[m, 2] + x2 + u2)
-                for i in range(nr):
-                    qdd[red[i]] = qddr[k, i]
-                    for d in range(3):
-                        rhs[d] -= jr[n, d, i] * qddr[k, i]
-                for i in range(nn):
-                    qdd[non[i]] = jn_inv[n, i, 0] * rhs[0] + jn_inv[n, i, 1] * rhs[1] + jn_inv[n, i, 2] * rhs[2]
-        # Newton–Euler per body: F = m (a_c − g), N = I ω̇ + ω × I ω (about the centre of mass)
-        for i in range(m):
-            b = i + 1
-            r00, r01, r02 = rot[n, b, 0, 0], rot[n, b, 0, 1], rot[n, b, 0, 2]
-            r10, r11, r12 = rot[n, b, 1, 0], rot[n, b, 1, 1], rot[n, b, 1, 2]
-            r20, r21, r22 = rot[n, b, 2, 0], rot[n, b, 2, 1], rot[n, b, 2, 2]
-            h0, h1, h2 = coms[i, 0], coms[i, 1], coms[i, 2]
-            s0 = r00 * h0 + r01 * h1 + r02 * h2
-            s1 = r10 * h0 + r11 * h1 + r12 * h2
-            s2 = r20 * h0 + r21 * h1 + r22 * h2
-            p0, p1, p2 = w[b, 0], w[b, 1], w[b, 2]
-            t0, t1, t2 = _cross(p0, p1, p2, s0, s1, s2)
-            u0, u1, u2 = _cross(p0, p1, p2, t0, t1, t2)
-            x0, x1, x2 = _cross(wd[b, 0], wd[b, 1], wd[b, 2], s0, s1, s2)
-            mass = masses[i]
-            fx = mass * (acc[b, 0] + x0 + u0 - gravity[0])
-            fy = mass * (acc[b, 1] + x1 + u1 - gravity[1])
-            fz = mass * (acc[b, 2] + x2 + u2 - gravity[2])
-            # I ω and I ω̇ in the base frame as R (I_body (Rᵀ ·))
-            bw0 = r00 * p0 + r10 * p1 + r20 * p2
-            bw1 = r01 * p0 + r11 * p1 + r21 * p2
-            bw2 = r02 * p0 + r12 * p1 + r22 * p2
-            q0, q1, q2 = wd[b, 0], wd[b, 1], wd[b, 2]
-            ba0 = r00 * q0 + r10 * q1 + r20 * q2
-            ba1 = r01 * q0 + r11 * q1 + r21 * q2
-            ba2 = r02 * q0 + r12 * q1 + r22 * q2
-            iw0 = inertias[i, 0, 0] * bw0 + inertias[i, 0, 1] * bw1 + inertias[i, 0, 2] * bw2
-            iw1 = inertias[i, 1, 0] * bw0 + inertias[i, 1, 1] * bw1 + inertias[i, 1, 2] * bw2
-            iw2 = inertias[i, 2, 0] * bw0 + inertias[i, 2, 1] * bw1 + inertias[i, 2, 2] * bw2
-            ia0 = inertias[i, 0, 0] * ba0 + inertias[i, 0, 1] * ba1 + inertias[i, 0, 2] * ba2
-            ia1 = inertias[i, 1, 0] * ba0 + inertias[i, 1, 1] * ba1 + inertias[i, 1, 2] * ba2
-            ia2 = inertias[i, 2, 0] * ba0 + inertias[i, 2, 1] * ba1 + inertias[i, 2, 2] * ba2
-            sp0 = r00 * iw0 + r01 * iw1 + r02 * iw2
-            sp1 = r10 * iw0 + r11 * iw1 + r12 * iw2
-            sp2 = r20 * iw0 + r21 * iw1 + r22 * iw2
-            g0, g1, g2 = _cross(p0, p1, p2, sp0, sp1, sp2)
-            n0 = r00 * ia0 + r01 * ia1 + r02 * ia2 + g0
-            n1 = r10 * ia0 + r11 * ia1 + r12 * ia2 + g1
-            n2 = r20 * ia0 + r21 * ia1 + r22 * ia2 + g2
-            c0 = org[n, b, 0] + s0
-            c1 = org[n, b, 1] + s1
-            c2 = org[n, b, 2] + s2
-            k0, k1, k2 = _cross(c0, c1, c2, fx, fy, fz)
-            force[i, 0], force[i, 1], force[i, 2] = fx, fy, fz
-            moment[i, 0], moment[i, 1], moment[i, 2] = k0 + n0, k1 + n1, k2 + n2
-        # backward sums: what body i and those outboard of it carry (moments about the base origin)
-        f0 = f1 = f2 = 0.0 * force[0, 0]
-        m0 = m1 = m2 = 0.0 * force[0, 0]
-        for i in range(m - 1, -1, -1):
-            f0 += force[i, 0]
-            f1 += force[i, 1]
-            f2 += force[i, 2]
-            m0 += moment[i, 0]
-            m1 += moment[i, 1]
-            m2 += moment[i, 2]
-            z0, z1, z2 = axes[n, i, 0], axes[n, i, 1], axes[n, i, 2]
-            if rev[i]:
-                j0, j1, j2 = _cross(points[n, i, 0], points[n, i, 1], points[n, i, 2], f0, f1, f2)
-                out[k, 6 + 3 * m + i] = z0 * (m0 - j0) + z1 * (m1 - j1) + z2 * (m2 - j2)
-            else:
-                out[k, 6 + 3 * m + i] = z0 * f0 + z1 * f1 + z2 * f2
-        out[k, 0], out[k, 1], out[k, 2] = -f0, -f1, -f2
-        out[k, 3], out[k, 4], out[k, 5] = -m0, -m1, -m2
+        _forward_recursion(n, axes, org, rev, qd, qdd, w, wd, vel, acc)  # q̈ = 0: J̇q̇
+        _joint_accelerations(n, k, tool, a, jn_inv, jr, qddr, red, non, w, wd, acc, qdd, rhs)
+        _forward_recursion(n, axes, org, rev, qd, qdd, w, wd, vel, acc)  # with q̈ of eq. (20)
+        _body_wrenches(n, rot, org, coms, masses, inertias, gravity, w, wd, acc, force, moment)
+        _base_wrench_and_efforts(n, k, axes, points, rev, force, moment, out)
         for i in range(m):
             out[k, 6 + i] = q[n, i]
             out[k, 6 + m + i] = qd[i]
@@ -239,8 +276,12 @@ def _compiled():
     """The kernels compiled by Numba (imported here, on first use)."""
     import numba  # noqa: PLC0415 - optional, and heavy: only when the kernel is used
 
-    global _cross
+    global _cross, _joint_velocities, _forward_recursion, _joint_accelerations, _body_wrenches
+    global _base_wrench_and_efforts
     _cross = numba.njit(cache=True, inline="always")(_cross)
+    _joint_velocities, _forward_recursion, _joint_accelerations, _body_wrenches, _base_wrench_and_efforts = (
+        numba.njit(cache=True)(f) for f in (_joint_velocities, _forward_recursion, _joint_accelerations,
+                                            _body_wrenches, _base_wrench_and_efforts))
     return numba.njit(cache=True)(_kernel), numba.njit(cache=True)(_frames_kernel)
 
 
@@ -283,9 +324,10 @@ def path_outputs(chain, frames, jac, node: np.ndarray, q: np.ndarray, v: np.ndar
     jr = np.ascontiguousarray(jac[:, :, red])
     dtype = np.result_type(frames.rotations, qdr, qddr)
     out = np.empty((node.size, 6 + 4 * chain.dof), dtype=dtype)
-    _compiled()[0](frames.rotations, frames.origins, frames.axes, frames.joint_points, frames.tool_offset,
-              np.asarray(node, dtype=np.int64), jn_inv, jr, np.asarray(v, dtype=dtype), np.asarray(a, dtype=dtype),
-              np.asarray(qdr, dtype=dtype), np.asarray(qddr, dtype=dtype), np.asarray(q, dtype=dtype),
-              chain.is_revolute, red, non, chain.masses, chain.centres_of_mass, chain.inertias,
-              chain.gravity, out)
+    _compiled()[0]((frames.rotations, frames.origins, frames.axes, frames.joint_points, frames.tool_offset),
+                   (jn_inv, jr, np.asarray(v, dtype=dtype), np.asarray(a, dtype=dtype)),
+                   (np.asarray(node, dtype=np.int64), np.asarray(qdr, dtype=dtype), np.asarray(qddr, dtype=dtype),
+                    np.asarray(q, dtype=dtype)),
+                   (chain.is_revolute, red, non),
+                   (chain.masses, chain.centres_of_mass, chain.inertias, chain.gravity), out)
     return out

@@ -70,6 +70,71 @@ def _with_active_set(chol: np.ndarray, gradient: np.ndarray, rows: np.ndarray, h
     return QPResult(x, multipliers, True, 0)
 
 
+class _DualActiveSet:
+    """The state of Goldfarb–Idnani's method: x, the active rows with their multipliers, and the
+    factors J = L⁻ᵀQ and R of the active normals, updated as rows are added and dropped."""
+
+    def __init__(self, chol: np.ndarray, gradient: np.ndarray):
+        n = gradient.size
+        self.j_mat = solve_triangular(chol, np.eye(n), lower=True).T  # L⁻ᵀ
+        self.x = -self.j_mat @ (self.j_mat.T @ gradient)
+        self.r_mat = np.zeros((n, n))
+        self.active: list[int] = []
+        self.dual: list[float] = []
+
+    def result(self, count: int, feasible: bool, iterations: int) -> QPResult:
+        multipliers = np.zeros(count)
+        multipliers[self.active] = self.dual
+        return QPResult(self.x, multipliers, feasible, iterations)
+
+    def directions(self, normal: np.ndarray):
+        """(d = Jᵀn, the primal step direction, the dual step direction) for adding a row of normal n."""
+        q = len(self.active)
+        d = self.j_mat.T @ normal
+        step_primal = self.j_mat[:, q:] @ d[q:]
+        step_dual = solve_triangular(self.r_mat[:q, :q], d[:q]) if q else np.zeros(0)
+        return d, step_primal, step_dual
+
+    def blocking(self, step_dual: np.ndarray) -> tuple[float, int]:
+        """The longest dual step that keeps every multiplier ≥ 0, and the row it zeroes (−1: none)."""
+        partial, blocking = np.inf, -1
+        for k in range(len(self.active)):
+            if step_dual[k] > 1e-14:
+                ratio = self.dual[k] / step_dual[k]
+                if ratio < partial:
+                    partial, blocking = ratio, k
+        return partial, blocking
+
+    def add(self, row: int, normal: np.ndarray, d: np.ndarray, multiplier: float) -> None:
+        """Make ``row`` active: reflect d[q:] onto its first entry (Householder) and extend R."""
+        q = len(self.active)
+        tail = d[q:].copy()
+        sigma = float(np.linalg.norm(tail))
+        v = tail
+        v[0] += np.copysign(sigma, tail[0]) if tail[0] != 0.0 else sigma
+        vv = float(v @ v)
+        if vv > 0.0:
+            self.j_mat[:, q:] -= np.outer(self.j_mat[:, q:] @ v, (2.0 / vv) * v)
+        d[q] = float(self.j_mat[:, q] @ normal)
+        self.r_mat[:q + 1, q] = d[:q + 1]
+        self.active.append(row)
+        self.dual.append(multiplier)
+
+    def drop(self, position: int) -> None:
+        """Make the active row at ``position`` inactive, restoring R's triangle by Givens rotations."""
+        r_mat, q = self.r_mat, len(self.active)
+        r_mat[:, position:q - 1] = r_mat[:, position + 1:q].copy()
+        r_mat[:, q - 1] = 0.0
+        for j in range(position, q - 1):
+            c, s = _rotation(r_mat[j, j], r_mat[j + 1, j])
+            rj, rk = r_mat[j].copy(), r_mat[j + 1].copy()
+            r_mat[j], r_mat[j + 1] = c * rj + s * rk, -s * rj + c * rk
+            r_mat[j + 1, j] = 0.0
+            _rotate_columns(self.j_mat, j, j + 1, c, s)
+        del self.active[position]
+        del self.dual[position]
+
+
 def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: np.ndarray,
              tolerance: float = 1e-10, max_iterations: int | None = None,
              active_guess: np.ndarray | None = None) -> QPResult:
@@ -98,83 +163,42 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: n
                                    np.asarray(active_guess, dtype=np.int64), tolerance)
         if guessed is not None:
             return guessed
-    j_mat = solve_triangular(chol, np.eye(n), lower=True).T  # L⁻ᵀ
-    x = -j_mat @ (j_mat.T @ gradient)
-    r_mat = np.zeros((n, n))
-    active: list[int] = []
-    dual: list[float] = []
+    state = _DualActiveSet(chol, gradient)
     limit = max_iterations if max_iterations is not None else 10 * (n + count) + 100
     iterations = 0
-
-    def result(feasible: bool) -> QPResult:
-        multipliers = np.zeros(count)
-        multipliers[active] = dual
-        return QPResult(x, multipliers, feasible, iterations)
-
-    def drop(position: int) -> None:
-        q = len(active)
-        r_mat[:, position:q - 1] = r_mat[:, position + 1:q].copy()
-        r_mat[:, q - 1] = 0.0
-        for j in range(position, q - 1):
-            c, s = _rotation(r_mat[j, j], r_mat[j + 1, j])
-            rj, rk = r_mat[j].copy(), r_mat[j + 1].copy()
-            r_mat[j], r_mat[j + 1] = c * rj + s * rk, -s * rj + c * rk
-            r_mat[j + 1, j] = 0.0
-            _rotate_columns(j_mat, j, j + 1, c, s)
-        del active[position]
-        del dual[position]
-
     while iterations < limit:
-        excess = normals @ x - bounds
-        slack = np.where(excess >= -_accepted(tolerance, bounds, norms, x), np.inf, excess / norms)
-        if active:
-            slack[active] = np.inf
+        excess = normals @ state.x - bounds
+        slack = np.where(excess >= -_accepted(tolerance, bounds, norms, state.x), np.inf, excess / norms)
+        if state.active:
+            slack[state.active] = np.inf
         if count == 0:
-            return result(True)
+            return state.result(count, True, iterations)
         p = int(np.argmin(slack))
         if not np.isfinite(slack[p]):
-            return result(True)
+            return state.result(count, True, iterations)
         normal, bound = normals[p], bounds[p]
         added = 0.0  # the new constraint's multiplier
         while True:
             iterations += 1
-            q = len(active)
-            d = j_mat.T @ normal
-            step_primal = j_mat[:, q:] @ d[q:]
-            step_dual = solve_triangular(r_mat[:q, :q], d[:q]) if q else np.zeros(0)
-            partial, blocking = np.inf, -1
-            for k in range(q):
-                if step_dual[k] > 1e-14:
-                    ratio = dual[k] / step_dual[k]
-                    if ratio < partial:
-                        partial, blocking = ratio, k
+            d, step_primal, step_dual = state.directions(normal)
+            partial, blocking = state.blocking(step_dual)
             curvature = float(step_primal @ normal)
             if curvature > 1e-12 * float(d @ d):
-                full = -(float(normal @ x) - bound) / curvature
+                full = -(float(normal @ state.x) - bound) / curvature
             else:
                 full = np.inf
             if not np.isfinite(full) and not np.isfinite(partial):
-                return result(False)
+                return state.result(count, False, iterations)
             step = min(full, partial)
             if np.isfinite(full):
-                x = x + step * step_primal
-            for k in range(q):
-                dual[k] -= step * step_dual[k]
+                state.x = state.x + step * step_primal
+            for k in range(len(state.active)):
+                state.dual[k] -= step * step_dual[k]
             added += step
-            if step == full:  # add constraint p: reflect d[q:] onto its first entry (Householder)
-                tail = d[q:].copy()
-                sigma = float(np.linalg.norm(tail))
-                v = tail
-                v[0] += np.copysign(sigma, tail[0]) if tail[0] != 0.0 else sigma
-                vv = float(v @ v)
-                if vv > 0.0:
-                    j_mat[:, q:] -= np.outer(j_mat[:, q:] @ v, (2.0 / vv) * v)
-                d[q] = float(j_mat[:, q] @ normal)
-                r_mat[:q + 1, q] = d[:q + 1]
-                active.append(p)
-                dual.append(added)
+            if step == full:
+                state.add(p, normal, d, added)
                 break
-            drop(blocking)
+            state.drop(blocking)
             if iterations >= limit:
-                return result(False)
-    return result(False)
+                return state.result(count, False, iterations)
+    return state.result(count, False, iterations)
