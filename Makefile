@@ -128,7 +128,7 @@ bench: $(STAMP_PKG)
 # Mutation testing of the core (mutmut, in place with backups; by hand, not in CI: hours for all of core/).
 # MUTATE_PATHS narrows it, e.g. make mutate MUTATE_PATHS=base_reaction_planner/core/planner.py
 MUTATE_PATHS ?= base_reaction_planner/core/
-MUTATE_TESTS ?= test/test_core_*.py
+MUTATE_TESTS ?= test/core
 mutate: $(STAMP_PKG)
 	rm -f .mutmut-cache
 	$(VENV)/bin/mutmut run --paths-to-mutate $(MUTATE_PATHS) --tests-dir test \

@@ -4,8 +4,8 @@ Works both with colcon on a normal ROS 2 Jazzy install and with
 ``pip install -e .`` into the project's venv (see the Makefile).
 """
 
-from glob import glob
 import os
+from glob import glob
 
 from setuptools import find_packages, setup
 

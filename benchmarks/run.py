@@ -25,11 +25,16 @@ import numpy as np
 
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.model.newton_euler import inverse_dynamics
+from base_reaction_planner.core.model.reference_arm import (
+    DURATION,
+    GOAL_POINT,
+    MAX_ACCELERATION,
+    START_POSITIONS,
+    nasa_4dof,
+)
 from base_reaction_planner.core.plan import combined_from
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.settings import PlannerSettings
-from base_reaction_planner.core.model.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
-                                                       nasa_4dof)
 
 STEPS = (0.1, 0.01, 0.001)
 

@@ -27,8 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from base_reaction_planner import parameters
-from base_reaction_planner.core import planner
-from base_reaction_planner.core import checks
+from base_reaction_planner.core import checks, planner
 from base_reaction_planner.core.cost import Objective, case_weights
 from base_reaction_planner.core.methods.integral.refinement import plan_global
 from base_reaction_planner.core.plan import combined_from

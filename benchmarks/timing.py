@@ -16,12 +16,18 @@ import time
 import numpy as np
 
 from base_reaction_planner.core import planner
-from base_reaction_planner.core.model.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
-                                                             nasa_4dof)
+from base_reaction_planner.core.model.reference_arm import (
+    DURATION,
+    GOAL_POINT,
+    MAX_ACCELERATION,
+    START_POSITIONS,
+    nasa_4dof,
+)
 from base_reaction_planner.core.problem import PlanningProblem
 
 # (label, method, cost, settings, what is reported, its target, time target [s])
 from base_reaction_planner.core.settings import PlannerSettings
+
 ROWS = (
     ("fixed/optimal", "fixed", "force", dict(timing="optimal"), "J", 131.5, 0.2),
     ("fixed/optimal", "fixed", "moment", dict(timing="optimal"), "J", 185.0, 0.2),

@@ -1,13 +1,12 @@
 """The README documents what the code does: every parameter, method, cost case and make target."""
 
 import re
-from pathlib import Path
 
 from base_reaction_planner import parameters
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import COST_CASES
+from helpers.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 PARAMETER_SECTION = README[README.index("## Parameters"):].split("\n## ", 1)[0]
 

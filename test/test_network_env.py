@@ -12,11 +12,11 @@ import re
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+from helpers.paths import ROOT
+
 MAKEFILE = ROOT / 'Makefile'
 
 
@@ -31,7 +31,7 @@ def test_test_run_has_its_own_domain_id():
 
 
 def test_pick_domain_id_range():
-    from conftest import pick_domain_id
+    from helpers.ros_environment import pick_domain_id
 
     ids = {pick_domain_id(pid) for pid in range(5000)}
     assert ids == set(range(1, 102))

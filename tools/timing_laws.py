@@ -17,14 +17,19 @@ from pathlib import Path
 
 import numpy as np
 
+from base_reaction_planner.cli.figures import timing_figure
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import FORCE, MOMENT
-from base_reaction_planner.core.model.reference_arm import (DURATION, GOAL_POINT, MAX_ACCELERATION, START_POSITIONS,
-                                                             nasa_4dof)
+from base_reaction_planner.core.model.reference_arm import (
+    DURATION,
+    GOAL_POINT,
+    MAX_ACCELERATION,
+    START_POSITIONS,
+    nasa_4dof,
+)
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.settings import PlannerSettings
 from base_reaction_planner.core.timing import optimised_laws as laws
-from base_reaction_planner.cli.figures import timing_figure
 
 
 def problem_for(**settings) -> PlanningProblem:

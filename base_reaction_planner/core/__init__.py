@@ -15,8 +15,15 @@ for revolute joints.
 """
 
 from base_reaction_planner.core.cost import COST_CASES, CostWeights, Objective
-from base_reaction_planner.core.errors import (GoalUnreachable, InfeasibleTiming, InvalidRequest, InvalidStartState,
-                                               JointLimitViolation, PlanningError, SingularPath)
+from base_reaction_planner.core.errors import (
+                                               GoalUnreachable,
+                                               InfeasibleTiming,
+                                               InvalidRequest,
+                                               InvalidStartState,
+                                               JointLimitViolation,
+                                               PlanningError,
+                                               SingularPath,
+)
 from base_reaction_planner.core.methods.registry import DEFAULT_METHOD, METHODS, REGISTRY, Method
 from base_reaction_planner.core.model.chain import JointLimits, SerialChain
 from base_reaction_planner.core.model.reference_arm import nasa_4dof

@@ -21,14 +21,26 @@ import time
 from dataclasses import dataclass, replace
 
 from base_reaction_planner.core.checks import check_plan, validate
-from base_reaction_planner.core.cost import COST_CASES, MOMENT, CostWeights, Objective, case_weights
+from base_reaction_planner.core.cost import (
+    COST_CASES,
+    MOMENT,
+    CostWeights,
+    Objective,
+    case_weights,
+)
 from base_reaction_planner.core.errors import InvalidRequest, PlanningError
 from base_reaction_planner.core.methods.at_rest import plan_at_rest
-from base_reaction_planner.core.methods.registry import DEFAULT_METHOD, METHODS, Method, method as find_method
+from base_reaction_planner.core.methods.registry import DEFAULT_METHOD, METHODS, Method
+from base_reaction_planner.core.methods.registry import method as find_method
 from base_reaction_planner.core.plan import Plan, combined_from
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.settings import REQUEST_DEFAULTS
-from base_reaction_planner.core.timing.timed_plan import check_timing, cycloid_problem, needs_timing, plan_timed
+from base_reaction_planner.core.timing.timed_plan import (
+    check_timing,
+    cycloid_problem,
+    needs_timing,
+    plan_timed,
+)
 
 COST_FREE_TIMINGS = ("cycloid", "time_optimal")
 """Timings that do not depend on the cost (``optimal`` and ``min_peak`` follow it)."""

@@ -6,18 +6,26 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from base_reaction_planner.core.model.chain import SerialChain
-from base_reaction_planner.core.timing.cycloid import CycloidProfile, minimum_acceleration
 from base_reaction_planner.core.errors import InfeasibleTiming, InvalidRequest, InvalidStartState
+from base_reaction_planner.core.model.chain import SerialChain
 from base_reaction_planner.core.model.kinematics import end_effector_pose, forward_kinematics
-from base_reaction_planner.core.model.rotations import QUATERNION_TOLERANCE, quaternion_matrix, quaternion_norm_error
+from base_reaction_planner.core.model.rotations import (
+    QUATERNION_TOLERANCE,
+    quaternion_matrix,
+    quaternion_norm_error,
+)
 from base_reaction_planner.core.model.vectors import norm
 from base_reaction_planner.core.path.line import StraightLinePath
 from base_reaction_planner.core.path.pose import PosePath
-from base_reaction_planner.core.timing.law import TimingLaw
 from base_reaction_planner.core.redundancy import JointSplit, Resolver
-from base_reaction_planner.core.settings import MIN_SAMPLE_INTERVALS, REQUEST_DEFAULTS, PlannerSettings
+from base_reaction_planner.core.settings import (
+    MIN_SAMPLE_INTERVALS,
+    REQUEST_DEFAULTS,
+    PlannerSettings,
+)
 from base_reaction_planner.core.task import DIMENSIONS, POSE, POSITION, TASKS, TaskSpace
+from base_reaction_planner.core.timing.cycloid import CycloidProfile, minimum_acceleration
+from base_reaction_planner.core.timing.law import TimingLaw
 
 POSE_MIN_JOINTS = 6
 """A pose task needs at least this many joints (J_n is 6 × 6)."""

@@ -18,9 +18,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from base_reaction_planner.core.errors import (
+    GoalUnreachable,
+    InvalidRequest,
+    PlanningError,
+    SingularPath,
+)
 from base_reaction_planner.core.model.chain import SerialChain
-from base_reaction_planner.core.errors import GoalUnreachable, InvalidRequest, PlanningError, SingularPath
-from base_reaction_planner.core.model.kinematics import ChainFrames, ChainMotion, chain_frames, chain_motion, chain_rates
+from base_reaction_planner.core.model.kinematics import (
+    ChainFrames,
+    ChainMotion,
+    chain_frames,
+    chain_motion,
+    chain_rates,
+)
 from base_reaction_planner.core.task import POSITION, TaskSpace
 
 TASK_DIM = 3

@@ -11,9 +11,18 @@ which builds planning problems).
 from base_reaction_planner.parameters.configuration import Configuration, build_settings
 from base_reaction_planner.parameters.params_file import check_value, read_params_file
 from base_reaction_planner.parameters.robot_model import DH_BASE_FRAME, build_chain, model_summary
-from base_reaction_planner.parameters.schema import (DH_TABLE_PARAMETERS, MODEL_PARAMETERS, NODE_NAME, PARAMETERS,
-                                                     PUBLISH_MODES, SPECS, URDF_PARAMETERS, ConfigError,
-                                                     ParameterSpec, defaults)
+from base_reaction_planner.parameters.schema import (
+                                                     DH_TABLE_PARAMETERS,
+                                                     MODEL_PARAMETERS,
+                                                     NODE_NAME,
+                                                     PARAMETERS,
+                                                     PUBLISH_MODES,
+                                                     SPECS,
+                                                     URDF_PARAMETERS,
+                                                     ConfigError,
+                                                     ParameterSpec,
+                                                     defaults,
+)
 
 __all__ = ["Configuration", "build_settings", "check_value", "read_params_file", "DH_BASE_FRAME", "build_chain",
            "model_summary", "DH_TABLE_PARAMETERS", "MODEL_PARAMETERS", "NODE_NAME", "PARAMETERS", "PUBLISH_MODES",

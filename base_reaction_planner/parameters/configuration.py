@@ -18,6 +18,7 @@ import numpy as np
 
 from base_reaction_planner.core.cost import COST_CASES
 from base_reaction_planner.core.errors import PlanningError
+from base_reaction_planner.core.model import joint_limits
 from base_reaction_planner.core.model.chain import SerialChain
 from base_reaction_planner.core.planner import METHODS
 from base_reaction_planner.core.problem import PlanningProblem
@@ -25,8 +26,12 @@ from base_reaction_planner.core.settings import HookeJeevesOptions, PlannerSetti
 from base_reaction_planner.core.timing.timed_plan import check_timing
 from base_reaction_planner.parameters.params_file import check_value, read_params_file
 from base_reaction_planner.parameters.robot_model import build_chain
-from base_reaction_planner.core.model import joint_limits
-from base_reaction_planner.parameters.schema import MODEL_PARAMETERS, NODE_NAME, PARAMETERS, ConfigError
+from base_reaction_planner.parameters.schema import (
+    MODEL_PARAMETERS,
+    NODE_NAME,
+    PARAMETERS,
+    ConfigError,
+)
 
 
 def build_settings(params: dict, time_step: float | None = None) -> PlannerSettings:

@@ -19,9 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from base_reaction_planner.core.cost import COST_CASES
-from base_reaction_planner.core.planner import METHODS
 from base_reaction_planner.core.model import reference_arm
 from base_reaction_planner.core.model.chain import NO_LIMIT, PRISMATIC, REVOLUTE
+from base_reaction_planner.core.planner import METHODS
 from base_reaction_planner.core.settings import REQUEST_DEFAULTS, STEP_SOLVERS, PlannerSettings
 from base_reaction_planner.core.task import TASKS
 from base_reaction_planner.core.timing.cycloid import ROOTS

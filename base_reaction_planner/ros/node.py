@@ -51,14 +51,16 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 
-from base_reaction_planner_interfaces.srv import PlanPointToPoint
-
 from base_reaction_planner import parameters
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.model import joint_limits
 from base_reaction_planner.ros import conversions as conv
-from base_reaction_planner.ros.parameter_declarations import joint_limit_descriptor, parameter_descriptor
+from base_reaction_planner.ros.parameter_declarations import (
+    joint_limit_descriptor,
+    parameter_descriptor,
+)
+from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
 SERVICE_NAME = 'plan_point_to_point'
 WRENCH_TOPIC = 'base_wrench'

@@ -20,7 +20,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from base_reaction_planner.core.model.chain import REVOLUTE, Inertial, JointLimits, Link, SerialChain
+from base_reaction_planner.core.model.chain import (
+    REVOLUTE,
+    Inertial,
+    JointLimits,
+    Link,
+    SerialChain,
+)
 from base_reaction_planner.core.model.transforms import dh_transform
 
 

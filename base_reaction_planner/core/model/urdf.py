@@ -41,7 +41,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from base_reaction_planner.core.model.chain import PRISMATIC, REVOLUTE, Inertial, JointLimits, Link, SerialChain
+from base_reaction_planner.core.model.chain import (
+    PRISMATIC,
+    REVOLUTE,
+    Inertial,
+    JointLimits,
+    Link,
+    SerialChain,
+)
 from base_reaction_planner.core.model.safe_xml import Element, XMLError, parse_xml
 from base_reaction_planner.core.model.transforms import inverse, translation, xyz_rpy_transform
 

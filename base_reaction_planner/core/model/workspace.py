@@ -24,7 +24,6 @@ import numpy as np
 from base_reaction_planner.core.model.chain import PRISMATIC, SerialChain
 from base_reaction_planner.core.model.vectors import norm
 
-
 MAX_REACH = 1e6
 """[m]: no reach bound is larger (a goal 1000 km away is out of reach for any arm)."""
 

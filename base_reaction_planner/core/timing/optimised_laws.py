@@ -26,11 +26,23 @@ import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights
 from base_reaction_planner.core.errors import InfeasibleTiming, JointLimitViolation, PlanningError
-from base_reaction_planner.core.timing.phase_plane_law import PhasePlaneLaw
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.timing.barrier import BarrierResult, SolverFailure, solve_barrier
-from base_reaction_planner.core.timing.coefficients import PathCoefficients, RedundantPath, end_dense, path_coefficients
-from base_reaction_planner.core.timing.program import IntegralCost, Limits, SegmentMaps, TimingProgram, build_bounds, wrench_bound
+from base_reaction_planner.core.timing.coefficients import (
+    PathCoefficients,
+    RedundantPath,
+    end_dense,
+    path_coefficients,
+)
+from base_reaction_planner.core.timing.phase_plane_law import PhasePlaneLaw
+from base_reaction_planner.core.timing.program import (
+    IntegralCost,
+    Limits,
+    SegmentMaps,
+    TimingProgram,
+    build_bounds,
+    wrench_bound,
+)
 
 OPTIMAL_SEGMENTS = 400
 """Grid of ``optimal``: J within about 1e-5 relative of the continuous optimum on the report's example."""

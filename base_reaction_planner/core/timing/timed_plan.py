@@ -30,10 +30,20 @@ from base_reaction_planner.core.methods.fixed import plan_fixed
 from base_reaction_planner.core.methods.integral.refinement import plan_global
 from base_reaction_planner.core.plan import JointMotion, Plan, assemble
 from base_reaction_planner.core.problem import PlanningProblem
-from base_reaction_planner.core.timing.coefficients import HeldRedundant, RedundantPath, SplineRedundant
+from base_reaction_planner.core.timing.coefficients import (
+    HeldRedundant,
+    RedundantPath,
+    SplineRedundant,
+)
 from base_reaction_planner.core.timing.law import TIMING_LAWS
-from base_reaction_planner.core.timing.optimised_laws import (OPTIMAL_SEGMENTS, TimingSolution, TimingSolverError,
-                                                              shortest_law, solve_min_peak, solve_optimal)
+from base_reaction_planner.core.timing.optimised_laws import (
+    OPTIMAL_SEGMENTS,
+    TimingSolution,
+    TimingSolverError,
+    shortest_law,
+    solve_min_peak,
+    solve_optimal,
+)
 
 TIMING_METHODS = {"optimal": ("fixed", "global"), "min_peak": ("fixed",), "time_optimal": ("fixed",)}
 """Methods each optimised timing applies to (``cycloid``: all)."""

@@ -26,9 +26,9 @@ import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights
 from base_reaction_planner.core.errors import PlanningError
-from base_reaction_planner.core.solvers.sqp import EvaluationFailure
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
+from base_reaction_planner.core.solvers.sqp import EvaluationFailure
 
 SCREEN = 0.25  # node constraints further than this fraction of their limit from it stay out of the subproblems
 INSIDE = 2e-6  # every limit is moved in by this fraction: a solution within the optimiser's tolerance is within it

@@ -32,14 +32,19 @@ import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import JointLimitViolation, PlanningError
-from base_reaction_planner.core.model.newton_euler import inverse_dynamics
-from base_reaction_planner.core.timing.law import knot_times
-from base_reaction_planner.core.plan import JointMotion, Plan, assemble
-from base_reaction_planner.core.problem import PlanningProblem
-from base_reaction_planner.core.solvers.sqp import EvaluationFailure, SQPOptions, SQPResult, solve_sqp
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
 from base_reaction_planner.core.methods.integral.objective import IntegralProblem
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics
+from base_reaction_planner.core.plan import JointMotion, Plan, assemble
+from base_reaction_planner.core.problem import PlanningProblem
+from base_reaction_planner.core.solvers.sqp import (
+    EvaluationFailure,
+    SQPOptions,
+    SQPResult,
+    solve_sqp,
+)
+from base_reaction_planner.core.timing.law import knot_times
 
 QUADRATURE_POINTS = 3  # Gauss–Legendre nodes per quadrature interval (J within 5e-8 of 4 nodes on the report arm)
 QUADRATURE_INTERVALS = 32  # the quadrature partition has at least this many intervals, and twice the spline's

@@ -27,14 +27,26 @@ import numpy as np
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
+from base_reaction_planner.core.methods.stepwise.piecewise import (
+    Segment,
+    sample_segments,
+    shape_functions,
+)
 from base_reaction_planner.core.methods.stepwise.step_limits import acceleration_bounds
+from base_reaction_planner.core.model.kinematics import chain_motion
 from base_reaction_planner.core.model.newton_euler import base_wrench
 from base_reaction_planner.core.path.line import StraightLinePath
 from base_reaction_planner.core.path.pose import PosePath
-from base_reaction_planner.core.methods.stepwise.piecewise import Segment, sample_segments, shape_functions
-from base_reaction_planner.core.plan import AccelerationStep, JointMotion, Jump, Plan, StepRecord, assemble, jump_at
+from base_reaction_planner.core.plan import (
+    AccelerationStep,
+    JointMotion,
+    Jump,
+    Plan,
+    StepRecord,
+    assemble,
+    jump_at,
+)
 from base_reaction_planner.core.problem import PlanningProblem
-from base_reaction_planner.core.model.kinematics import chain_motion
 from base_reaction_planner.core.redundancy import Resolver
 
 

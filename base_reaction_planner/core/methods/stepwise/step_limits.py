@@ -23,7 +23,6 @@ from __future__ import annotations
 import numpy as np
 
 
-
 def _end_speed_reaching(target: np.ndarray, slope: float, acceleration: np.ndarray) -> np.ndarray:
     """The end speed y with y |y| / (2a) + b y = R: y = 2R / (b + √(b² + 2|R|/a)) (R / b for a = inf),
     the root of a strictly increasing function, in the form without cancellation."""
