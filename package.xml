@@ -4,10 +4,13 @@
   <name>base_reaction_planner</name>
   <version>0.1.0</version>
   <description>
-    Point-to-point trajectory planner for a redundant manipulator mounted on a
-    free-floating (space) base that uses the redundancy to minimise the
-    reaction force and moment transmitted to the base. Offers the planner as a
-    ROS 2 service (base_reaction_planner_interfaces/srv/PlanPointToPoint).
+    Point-to-point trajectory planner for redundant manipulators mounted on
+    spacecraft and space stations: it uses the arm's kinematic redundancy to
+    keep the force and moment the arm exerts on its base (held fixed: the
+    spacecraft structure) small, and predicts them. Offers the planner as a
+    ROS 2 service (base_reaction_planner_interfaces/srv/PlanPointToPoint) and
+    publishes the predicted base wrench; the planning core is ROS-free Python
+    (numpy, scipy).
   </description>
   <maintainer email="maintainer@example.com">base_reaction_planner maintainers</maintainer>
   <license>Apache-2.0</license>
@@ -29,7 +32,11 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
+  <!-- the tests' independent oracles and generators -->
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <!-- Pinocchio (its Python bindings): the reference rigid-body dynamics and URDF parser -->
+  <test_depend>pinocchio</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -26,11 +26,11 @@ setup(
     maintainer='base_reaction_planner maintainers',
     maintainer_email='maintainer@example.com',
     description=(
-        'Point-to-point planner for a redundant manipulator on a free-floating '
-        'base that minimises the base reaction force and moment.'
+        'Point-to-point planner for redundant manipulators on spacecraft and '
+        'stations that keeps the reaction force and moment on the (held) base small.'
     ),
     license='Apache-2.0',
-    extras_require={'test': ['pytest']},
+    extras_require={'test': ['pytest', 'hypothesis', 'pin']},
     entry_points={
         'console_scripts': [
             'planner_node = base_reaction_planner.ros.node:main',

@@ -5,8 +5,8 @@
   <version>0.1.0</version>
   <description>
     Service definitions for base_reaction_planner: point-to-point joint
-    trajectories for a redundant manipulator on a free-floating base that
-    minimise the reaction force/moment transmitted to the base.
+    trajectories for a redundant manipulator on a spacecraft or station that
+    keep the reaction force and moment on its base (held fixed) small.
   </description>
   <maintainer email="maintainer@example.com">base_reaction_planner maintainers</maintainer>
   <license>Apache-2.0</license>

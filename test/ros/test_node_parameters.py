@@ -116,6 +116,19 @@ def test_node_loads_the_file_every_parameter_declared_and_equal(ros_context, fil
         node.destroy_node()
 
 
+def test_a_node_without_a_params_file_runs_on_the_table_s_defaults(ros_context):
+    """Every declared parameter starts at the table's default (itself the core's: test/parameters/test_schema.py)."""
+    from base_reaction_planner.ros.node import PlannerNode
+
+    node = PlannerNode(context=ros_context)
+    try:
+        for spec in parameters.PARAMETERS:
+            assert _same(node.get_parameter(spec.name).value, spec.default), spec.name
+        assert node.parameters_snapshot() == parameters.defaults()
+    finally:
+        node.destroy_node()
+
+
 def test_params_file_from_the_process_arguments(tmp_path):
     """rclpy.init(args=[--ros-args --params-file ...]), as `ros2 run ... --params-file` does."""
     import rclpy
