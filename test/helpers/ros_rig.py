@@ -298,3 +298,10 @@ def assert_response_matches_plan(response, plan, baseline, tol: float = 1e-12):
         ('baseline_cost_integral', response.baseline_cost_integral, b.cost_integral),
     ):
         assert abs(got - want) <= tol * max(1.0, abs(want)), (name, got, want)
+
+
+def configured(params: dict):
+    """The node's configuration of a parameter dict (the arm built once, the defaults checked)."""
+    from base_reaction_planner import parameters
+
+    return parameters.Configuration.from_parameters(params).check_defaults()

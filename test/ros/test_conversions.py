@@ -13,19 +13,7 @@ from base_reaction_planner.core import errors, planner
 from base_reaction_planner.core.planner import PlanResult
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.ros import conversions as conv
-from helpers.ros_rig import PARAMS_FILE, make_request, stamps_ns, times_ns
-
-
-def configured(params: dict):
-    """The node's configuration of a parameter dict (the arm built once, the defaults checked)."""
-    return parameters.Configuration.from_parameters(params).check_defaults()
-
-
-@pytest.fixture(scope='module')
-def srv():
-    from base_reaction_planner_interfaces.srv import PlanPointToPoint
-
-    return PlanPointToPoint
+from helpers.ros_rig import PARAMS_FILE, configured, make_request, stamps_ns, times_ns
 
 
 @pytest.fixture(scope='module')

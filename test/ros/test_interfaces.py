@@ -67,13 +67,6 @@ ERROR_CODES = (
 )
 
 
-@pytest.fixture(scope='module')
-def srv():
-    from base_reaction_planner_interfaces.srv import PlanPointToPoint
-
-    return PlanPointToPoint
-
-
 def test_import_from_a_new_process():
     code = (
         'import base_reaction_planner_interfaces.srv as m; '

@@ -48,13 +48,6 @@ FLOAT_EPS = float(np.finfo(np.float32).eps)
 
 
 @pytest.fixture(scope='module')
-def srv():
-    from base_reaction_planner_interfaces.srv import PlanPointToPoint
-
-    return PlanPointToPoint
-
-
-@pytest.fixture(scope='module')
 def rig():
     with RosRig() as r:
         yield r

@@ -26,21 +26,15 @@ from base_reaction_planner.core.planner import PlanResult
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.timing.timed_plan import cycloid_problem
 from base_reaction_planner.ros import conversions as conv
-from helpers.ros_rig import PARAMS_FILE, RosRig, assert_response_matches_plan, make_request
+from helpers.ros_rig import (
+    PARAMS_FILE,
+    RosRig,
+    assert_response_matches_plan,
+    configured,
+    make_request,
+)
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def configured(params: dict):
-    """The node's configuration of a parameter dict (the arm built once, the defaults checked)."""
-    return parameters.Configuration.from_parameters(params).check_defaults()
-
-
-@pytest.fixture(scope='module')
-def srv():
-    from base_reaction_planner_interfaces.srv import PlanPointToPoint
-
-    return PlanPointToPoint
 
 
 @pytest.fixture(scope='module')
