@@ -1,5 +1,6 @@
 """The README documents what the code does: every parameter, method, cost case and make target."""
 
+import importlib.util
 import re
 
 from base_reaction_planner import parameters
@@ -35,6 +36,35 @@ def test_every_method_and_cost_case_is_described():
     assert f"`{planner.DEFAULT_METHOD}` (default)" in README
     for case in COST_CASES:
         assert f"`{case}`" in README
+
+
+def _tool(name: str):
+    """A script of tools/ as a module (tools/ is not a package)."""
+    spec = importlib.util.spec_from_file_location(f"tools_{name}", ROOT / "tools" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_parameter_page_is_generated_from_the_parameter_table():
+    """docs/parameters.md is tools/parameters_doc.py's output: it cannot drift from the table."""
+    committed = (ROOT / "docs" / "parameters.md").read_text()
+    assert committed == _tool("parameters_doc").render(), "docs/parameters.md is stale: run tools/parameters_doc.py"
+
+
+def test_the_parameter_page_lists_every_parameter_with_its_default_and_every_joint_limit_field():
+    from base_reaction_planner.core.model import joint_limits
+
+    page, limits = (ROOT / "docs" / "parameters.md").read_text().split("## Joint limits")
+    rows = {m.group(1): m.group(2) for m in re.finditer(r"^\| `([\w.]+)` \| [^|]* \| ([^|]*) \|", page, re.M)}
+    for spec in parameters.PARAMETERS:
+        assert spec.name in rows, spec.name
+        if isinstance(spec.default, bool):
+            assert rows[spec.name].strip() == str(spec.default).lower(), spec.name
+        elif isinstance(spec.default, (int, float)):
+            assert float(rows[spec.name]) == spec.default, spec.name
+    fields = set(re.findall(r"^\| `(\w+)` \| (?:bool|float) \|", limits, re.M))
+    assert fields == set(joint_limits.FIELDS)
 
 
 def test_readme_commands_exist():

@@ -1,0 +1,150 @@
+"""Write docs/parameters.md from the parameter table (base_reaction_planner/parameters/schema.py).
+
+    .venv/bin/python tools/parameters_doc.py           # rewrite docs/parameters.md
+    .venv/bin/python tools/parameters_doc.py --check   # exit 1 if the committed file differs
+
+The page is generated, never edited by hand: names, kinds, defaults, bounds,
+allowed values and descriptions all come from the table (whose defaults come
+from the core's settings and the report's arm), and the ``joint_limits.*``
+fields from the core's joint-limits module. test/test_docs.py checks that
+the committed page equals what this script writes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from base_reaction_planner.core.model import joint_limits
+from base_reaction_planner.parameters import schema
+
+ROOT = Path(__file__).resolve().parent.parent
+PAGE = ROOT / "docs" / "parameters.md"
+
+REQUEST_FIELDS = ("start_positions", "goal", "duration", "max_acceleration", "task", "max_angular_acceleration",
+                   "time_step", "cost", "method", "timing", "max_base_force", "max_base_moment")
+"""Parameters that a request field of the same name overrides when it is zero or empty."""
+
+GROUPS = (
+    ("The arm", lambda spec: spec.name == "robot_description" or spec.name.startswith("robot.")),
+    ("Requests: defaults of the service's fields", lambda spec: spec.scope == "planning"
+     and spec.name in REQUEST_FIELDS),
+    ("Planning", lambda spec: spec.scope == "planning"),
+    ("The node only", lambda spec: spec.scope == "node"),
+)
+"""Sections of the page, in order: each parameter goes to the first group that takes it."""
+
+JOINT_LIMIT_FIELDS = {
+    "has_position_limits": ("bool", "false: no position limits; true: requires them (from min_position / "
+                                    "max_position or the arm's model)"),
+    "min_position": ("float", "lower position limit [rad or m], replaces the model's"),
+    "max_position": ("float", "upper position limit [rad or m], replaces the model's"),
+    "has_velocity_limits": ("bool", "false: no speed limit; true: requires one"),
+    "max_velocity": ("float", "speed limit [rad/s or m/s], > 0"),
+    "has_acceleration_limits": ("bool", "false: no acceleration limit; true: requires one (URDF has none)"),
+    "max_acceleration": ("float", "acceleration limit [rad/s^2 or m/s^2], > 0"),
+    "has_effort_limits": ("bool", "false: no effort limit; true: requires one"),
+    "max_effort": ("float", "effort limit [N m or N], > 0"),
+}
+"""The meaning of each ``joint_limits.<joint>.<field>`` field (the fields themselves: the core's list)."""
+
+INTRO = """\
+Every parameter of the planner node and of the command line `base-reaction-plan`, which read the same ROS 2
+params file (`config/nasa_4dof.yaml`; for the 7-joint space arm `config/space_arm_7dof.yaml` with its URDF as
+`robot_description`), under the key `base_reaction_planner: ros__parameters:`. Nested keys are dotted names
+(`robot.dh_a`).
+
+Every key is declared with its description and range; an unknown key is an error. A change at run time
+(`ros2 param set`) is checked against the whole configuration: a bad value is refused with the reason and the
+old one stays, a good one applies from the next request. Parameters that depend on each other (the joint names
+and the per-joint arrays; `robot_description`, `robot.tip_link`, `robot.redundant_joints` and `start_positions`
+when switching arms) must change together (`set_parameters_atomically`). A request field left zero or empty takes
+the parameter of the same name ([interface.md](interface.md)). Parameters marked *node* are used by the node only;
+the command line accepts and ignores them.
+"""
+
+
+def _cell(text: str) -> str:
+    """Text for a Markdown table cell."""
+    return text.replace("|", "\\|")
+
+
+def _value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:.10g}"
+    if isinstance(value, list):
+        if len(value) > 12:
+            return f"{len(value)} values (the report's arm, [reference-arm.md](reference-arm.md))"
+        return "[" + ", ".join(_value(v) for v in value) + "]"
+    if value == "":
+        return "(empty)"
+    return str(value)
+
+
+def _range(spec: schema.ParameterSpec) -> str:
+    parts = []
+    if spec.low is not None or spec.high is not None:
+        parts.append(f"[{_value(spec.low)}, {_value(spec.high)}]")
+    if spec.constraints:
+        parts.append(spec.constraints)
+    return "; ".join(parts)
+
+
+def _row(spec: schema.ParameterSpec) -> str:
+    kind = spec.kind + (", *node*" if spec.scope == "node" else "")
+    return (f"| `{spec.name}` | {kind} | {_cell(_value(spec.default))} | {_cell(_range(spec))} "
+            f"| {_cell(spec.description)} |")
+
+
+def render() -> str:
+    """The text of docs/parameters.md."""
+    lines = ["# Parameters", "",
+             "<!-- Generated by tools/parameters_doc.py from base_reaction_planner/parameters/schema.py: "
+             "do not edit by hand. -->", "", INTRO]
+    placed: set[str] = set()
+    for title, takes in GROUPS:
+        specs = [spec for spec in schema.PARAMETERS if spec.name not in placed and takes(spec)]
+        if not specs:
+            continue
+        placed.update(spec.name for spec in specs)
+        lines += [f"## {title}", "", "| parameter | type | default | range, values | meaning |", "|---|---|---|---|---|"]
+        lines += [_row(spec) for spec in specs]
+        lines.append("")
+    missing = [spec.name for spec in schema.PARAMETERS if spec.name not in placed]
+    if missing:
+        raise SystemExit(f"parameters in no section of the page: {', '.join(missing)}")
+    unknown = set(joint_limits.FIELDS) ^ set(JOINT_LIMIT_FIELDS)
+    if unknown:
+        raise SystemExit(f"joint_limits fields without a description here, or described but gone: {sorted(unknown)}")
+    lines += [
+        "## Joint limits: `joint_limits.<joint>.<field>`", "",
+        "For each joint of the chain, in the layout of MoveIt's `joint_limits.yaml` (a `joint_limits:` mapping of "
+        "joint names under `ros__parameters:`; see `config/space_arm_7dof.yaml`). Unset unless given; `ros2 param "
+        "delete` of an entry removes the override. How they combine with the URDF's or the DH table's limits: "
+        "[arms.md](arms.md#joint-limits).", "",
+        "| field | type | meaning |", "|---|---|---|",
+    ]
+    lines += [f"| `{name}` | {JOINT_LIMIT_FIELDS[name][0]} | {_cell(JOINT_LIMIT_FIELDS[name][1])} |"
+              for name in joint_limits.FIELDS]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--check", action="store_true", help="only compare with the committed page")
+    args = parser.parse_args(argv)
+    text = render()
+    if args.check:
+        same = PAGE.is_file() and PAGE.read_text() == text
+        print(f"{PAGE.relative_to(ROOT)} is {'up to date' if same else 'out of date: run tools/parameters_doc.py'}")
+        return 0 if same else 1
+    PAGE.write_text(text)
+    print(f"wrote {PAGE.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
