@@ -1,4 +1,4 @@
-"""Stress the planning service (``make bench``; test/test_service_load.py runs it with checks).
+"""Stress the planning service (``make bench``; test/ros/test_service_load.py runs it with checks).
 
 One ``planner_node`` process (config/nasa_4dof.yaml, realtime playback, as
 ``make run`` starts it) and ``CLIENTS`` clients in this process, each its own

@@ -8,7 +8,7 @@
   acceleration pulse; the report's example is not touched by the bound.
 * The error precedence (checks.validate): a request that fails two checks
   reports the earlier one.
-* Counterexamples found by hypothesis (core/test_fuzz.py), kept as plain tests.
+* Counterexamples found by hypothesis (test/core/test_fuzz.py), kept as plain tests.
 """
 
 from __future__ import annotations
@@ -239,7 +239,7 @@ def test_the_reach_bound_counts_prismatic_strokes_and_the_tool():
     np.testing.assert_allclose(bound.centre, (chain.base_transform @ chain.links[0].placement)[:3, 3])
 
 
-# --- found by hypothesis (core/test_fuzz.py) ---------------------------------------------------
+# --- found by hypothesis (test/core/test_fuzz.py) ---------------------------------------------------
 
 
 def test_global_has_no_nan_at_the_last_sample_when_the_last_knot_rounds_below_t():

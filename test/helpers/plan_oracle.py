@@ -1,7 +1,7 @@
 """Independent checks of a planned motion (a helper, not a test), shared by the core and the service fuzz.
 
 Everything is recomputed from the returned samples (t, q, q̇, q̈) with
-Pinocchio on a model built from the chain's DH table (core/model/test_newton_euler.py)
+Pinocchio on a model built from the chain's DH table (test/core/model/test_newton_euler.py)
 and from the line's geometry, never with the planner's own kinematics or
 dynamics:
 

@@ -42,7 +42,7 @@ STEP_OF_MESSAGE = re.compile(r"largest step ([0-9.eE+-]+) rad/s\^2")
 
 @pytest.fixture(scope="module")
 def planner():
-    """The node in this process (core/test_fuzz.py plans with warnings as errors, on the same code)."""
+    """The node in this process (test/core/test_fuzz.py plans with warnings as errors, on the same code)."""
     with RosRig() as rig:
         yield rig.start_planner({"wrench_publish_mode": "burst"})
 

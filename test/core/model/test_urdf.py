@@ -19,7 +19,7 @@ What these tests prove:
   not a leaf are covered.
 * The base reaction from Pinocchio is minus the wrench the chain's first joint
   transmits, moved to the world origin and then into our base frame (the same
-  oracle as core/model/test_newton_euler.py).
+  oracle as test/core/model/test_newton_euler.py).
 * config/nasa_4dof.urdf is the DH table of config/nasa_4dof.yaml: same chain
   numbers, and every method plans the same motion to 1e-9.
 * Limits: position (none for continuous joints), velocity and effort come

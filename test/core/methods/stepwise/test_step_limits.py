@@ -1,4 +1,4 @@
-"""The redundant joints' limits as bounds on a step of ``local`` (core/methods/step_limits.py).
+"""The redundant joints' limits as bounds on a step of ``local`` (core/methods/stepwise/step_limits.py).
 
 Inside the interval every limit holds at the step end, with room left to stop
 (slowing at the acceleration limit, then the braking cubic) before a position
