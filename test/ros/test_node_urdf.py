@@ -137,15 +137,17 @@ def test_a_pose_request_turns_the_tool_of_the_space_arm(arm):
     assert "not a unit quaternion" in refused.message
 
 
-def readme_service_call(marker: str) -> dict:
-    """The request of the README's ``ros2 service call`` whose YAML contains ``marker``, as ros2 would parse it."""
-    readme = (ROOT / "README.md").read_text()
-    for block in re.findall(r"```sh\n(.*?)```", readme, re.S):
+POSE_DOC = ROOT / "docs" / "pose.md"
+
+
+def documented_service_call(marker: str) -> dict:
+    """The request of docs/pose.md's ``ros2 service call`` whose YAML contains ``marker``, as ros2 would parse it."""
+    for block in re.findall(r"```sh\n(.*?)```", POSE_DOC.read_text(), re.S):
         text = block.replace("\\\n", " ")
         for call in re.findall(r'ros2 service call \S+ \S+\s+"(.*?)"', text, re.S):
             if marker in call:
                 return yaml.safe_load(call)
-    raise AssertionError(f"no ros2 service call with {marker!r} in the README")
+    raise AssertionError(f"no ros2 service call with {marker!r} in {POSE_DOC.name}")
 
 
 def _fill(message, values: dict):
@@ -156,17 +158,17 @@ def _fill(message, values: dict):
             setattr(message, name, type(getattr(message, name))(value))
 
 
-def test_the_readmes_pose_service_call_plans_as_the_readme_says(arm):
+def test_the_documented_pose_service_call_plans_as_the_docs_say(arm):
     from helpers.ros_rig import make_request
 
     planner, _ = arm
-    fields = readme_service_call("task: pose")
+    fields = documented_service_call("task: pose")
     request = make_request()
     _fill(request, fields)
     response = planner.call(request)
     assert response.success, response.message
-    readme = " ".join((ROOT / "README.md").read_text().split())
-    said = re.search(r"`message` says `(task pose: [^`(]*)", readme).group(1)
+    page = " ".join(POSE_DOC.read_text().split())
+    said = re.search(r"`message` says `(task pose: [^`(]*)", page).group(1)
     assert said in response.message, (response.message, said)
     assert "the tool turns 0.3 rad about [0, 0, 1]" in said
 

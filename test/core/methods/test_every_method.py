@@ -339,7 +339,7 @@ def test_report_impulses_exceed_the_smooth_reaction_impulse():
     plan = report_plan("report", "force")
     smooth = trapezoid(plan.time, np.linalg.norm(plan.base_force, axis=1))
     assert plan.summary.total_impulse_force > smooth
-    assert plan.summary.max_impulse_force == pytest.approx(8.4, abs=0.05)  # the README's table
+    assert plan.summary.max_impulse_force == pytest.approx(8.4, abs=0.05)  # docs/results.md's table
 
 
 # --- the fast per-step solver ---------------------------------------------------------------
