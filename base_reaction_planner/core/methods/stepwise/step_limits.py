@@ -41,7 +41,9 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
     """
     lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     velocity, acceleration = np.abs(velocity), np.abs(acceleration)
-    speed = np.minimum(velocity, acceleration * (brake_length / 1.5 + max(time_to_brake, 0.0)))
+    room = brake_length / 1.5 + max(time_to_brake, 0.0)  # [s] of braking at a the end speed may need
+    with np.errstate(invalid="ignore"):  # no acceleration limit and no room (local_brake_time 0): no bound
+        speed = np.minimum(velocity, np.where(np.isinf(acceleration), np.inf, acceleration * room))
     lo = np.maximum(-acceleration, (-speed - qd0) / dt)
     hi = np.minimum(acceleration, (speed - qd0) / dt)
     # The stopping point as a function of the end speed y = q̇₀ + c₁ Δt:

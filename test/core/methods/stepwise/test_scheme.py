@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from base_reaction_planner.core import planner
 from base_reaction_planner.core.cost import COST_CASES
 from base_reaction_planner.core.model import newton_euler as ne
 from helpers.planning_fixtures import REPORT_DURATION, report_plan
@@ -69,3 +70,13 @@ def test_report_jumps_once_per_step_start_and_once_at_the_stop(case):
     p, l0 = ne.momentum(plan.problem.chain, plan.positions[-1], plan.velocities[-1])
     np.testing.assert_allclose(last.impulse_force, p[0], rtol=1e-12, atol=1e-12)  # −ΔP = P before the stop
     np.testing.assert_allclose(last.impulse_moment, l0[0], rtol=1e-12, atol=1e-12)
+
+
+def test_local_without_a_braking_phase_plans_and_ends_moving():
+    """The report's example with ``local_brake_time: 0``: velocity-continuous to T, still moving there."""
+    from helpers.planning_fixtures import report_problem
+
+    plan = planner.plan(report_problem(local_brake_time=0.0), "local", "force")
+    assert np.all(np.isfinite(plan.positions))
+    assert plan.summary.end_speed > 0.1  # no braking: q̇_r is still large at T
+    assert plan.summary.cost_integral < report_plan("local", "force").summary.cost_integral  # braking costs

@@ -58,3 +58,10 @@ def test_no_limits_leave_the_coefficient_free_and_a_lost_cause_gets_one_value():
     lo, hi = acceleration_bounds(np.array([1.0]), np.array([1.0]), DT, 1.0, BRAKE, np.array([-1.0]),
                                  np.array([1.0]), np.array([1.0]), np.array([1.0]))
     assert lo == hi and np.isfinite(lo)
+
+
+def test_no_acceleration_limit_and_no_room_to_brake_leaves_the_end_speed_free():
+    """``local_brake_time: 0`` on an arm without acceleration limits: inf × 0 once made every bound NaN."""
+    lo, hi = acceleration_bounds(np.zeros(1), np.array([0.3]), DT, 0.0, 0.0, np.array([-np.inf]),
+                                 np.array([np.inf]), np.array([np.inf]), np.array([np.inf]))
+    assert np.isneginf(lo[0]) and np.isposinf(hi[0])
