@@ -1,4 +1,4 @@
-"""Benchmark the optimised speed laws on the report's example (``make bench``), against issue 11's targets.
+"""Benchmark the optimised speed laws on the report's example (``make bench``), against the speed targets of docs/timing.md.
 
 Rows: ``fixed`` with ``optimal`` (force, moment), ``min_peak`` (force,
 moment), ``time_optimal`` (|F0| <= 10 N), and ``global`` with ``optimal``

@@ -1,4 +1,4 @@
-"""Issue 11's table, the convergence study and the speed-law figure, measured on the report's example.
+"""The speed-law table, the convergence study and the speed-law figure, measured on the report's example.
 
     .venv/bin/python tools/timing_laws.py --out out/timing
 

@@ -32,7 +32,7 @@ def check_value(name: str, value):
     """The value coerced to the parameter's kind, or :class:`ConfigError` saying why not.
 
     Besides :data:`PARAMETERS`, the family ``joint_limits.<joint>.<field>``
-    (MoveIt's joint_limits.yaml layout, :mod:`.model.joint_limits`) is accepted.
+    (MoveIt's joint_limits.yaml layout, :mod:`base_reaction_planner.core.model.joint_limits`) is accepted.
     """
     if joint_limits.is_joint_limit(name):
         try:

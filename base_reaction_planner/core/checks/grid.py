@@ -10,7 +10,7 @@ other as derivatives do: on every interval of length h,
   VELOCITY_RESIDUAL · h · max|q̈|
 
 (plus ABSOLUTE_RESIDUAL, the IK's own accuracy). The cycloid is bounded so
-that it is always resolved (:mod:`.path.cycloid`); what can still fail is a
+that it is always resolved (:mod:`..timing.cycloid`); what can still fail is a
 line that passes close to a singularity, where the joints turn faster than
 the grid can follow. Intervals that hold a velocity jump the plan declares
 (``report``) are not judged; one that holds declared acceleration steps

@@ -1,4 +1,4 @@
-"""A log-barrier interior-point method for :class:`~.phase_plane.TimingProgram`, exploiting its band structure.
+"""A log-barrier interior-point method for :class:`~.program.TimingProgram`, exploiting its band structure.
 
 Minimise f(z) + μ φ(z) by Newton's method for a falling sequence of μ
 (φ: −Σ log of every slack), optionally on the surface duration(β) = T. Every

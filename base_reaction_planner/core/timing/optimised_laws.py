@@ -2,7 +2,7 @@
 
 Each builds the path coefficients on a grid dense at both ends
 (s_k = D(1 − cos(πk/N))/2), the discretised convex program
-(:mod:`.phase_plane`), a strictly feasible start (a trapezoidal speed
+(:mod:`.program`), a strictly feasible start (a trapezoidal speed
 profile; if that breaks a limit, a phase-I problem that minimises the largest
 limit ratio), and solves it (:mod:`.barrier`).
 

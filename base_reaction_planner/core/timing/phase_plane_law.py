@@ -85,7 +85,7 @@ class PhasePlaneLaw:
         """(times [s], |Δs̈| [m/s²]): where s̈ steps (the inner nodes) or ramps (the jerk-limited end segments).
 
         A ramp counts as a change of its full size at its middle and at its
-        far end: a sampled plan need not resolve either (:mod:`...resolution`).
+        far end: a sampled plan need not resolve either (:mod:`..checks.grid`).
         """
         u = self.accelerations
         times, sizes = [self.starts[1:-1]], [np.abs(np.diff(u))]

@@ -185,7 +185,7 @@ def output_times(problem: PlanningProblem, breaks: np.ndarray) -> np.ndarray:
     Where refinement made the spline finer than the grid (near limit switches,
     where an acceleration turns from one bound to the other within a few
     milliseconds), the trajectory carries those extra points, so that its
-    samples resolve the motion (:mod:`...resolution`).
+    samples resolve the motion (:mod:`...checks.grid`).
     """
     t = problem.sample_times()
     spacing = float(np.min(np.diff(t))) if t.size > 1 else problem.duration
