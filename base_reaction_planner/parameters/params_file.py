@@ -36,7 +36,7 @@ def check_value(name: str, value):
     """
     if joint_limits.is_joint_limit(name):
         try:
-            return joint_limits.check_value(name, value)
+            return joint_limits.check_limit_value(name, value)
         except joint_limits.JointLimitsError as exc:
             raise ConfigError(str(exc)) from None
     spec = SPECS.get(name)

@@ -57,7 +57,7 @@ def split_name(name: str) -> tuple[str, str]:
     return joint, field
 
 
-def check_value(name: str, value):
+def check_limit_value(name: str, value):
     """The value of ``joint_limits.<joint>.<field>`` coerced (bool, or float for a bound)."""
     _, field = split_name(name)
     if field in FLAGS:
@@ -99,7 +99,7 @@ def with_overrides(chain: SerialChain, params: dict) -> SerialChain:
     for name, value in params.items():
         if is_joint_limit(name) and value is not None:
             joint, field = split_name(name)
-            by_joint.setdefault(joint, {})[field] = check_value(name, value)
+            by_joint.setdefault(joint, {})[field] = check_limit_value(name, value)
     unknown = sorted(set(by_joint) - set(chain.joint_names))
     if unknown:
         raise JointLimitsError(f"joint_limits.{unknown[0]}: the chain has no joint {unknown[0]!r} "
