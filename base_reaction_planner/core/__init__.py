@@ -21,6 +21,7 @@ from base_reaction_planner.core.errors import (
                                                InvalidRequest,
                                                InvalidStartState,
                                                JointLimitViolation,
+                                               PlanningCancelled,
                                                PlanningError,
                                                SingularPath,
 )
@@ -37,7 +38,7 @@ from base_reaction_planner.core.timing.law import TIMING_LAWS
 __all__ = [
     "COST_CASES", "CostWeights", "Objective",
     "GoalUnreachable", "InfeasibleTiming", "InvalidRequest", "InvalidStartState", "JointLimitViolation",
-    "PlanningError", "SingularPath",
+    "PlanningCancelled", "PlanningError", "SingularPath",
     "DEFAULT_METHOD", "METHODS", "REGISTRY", "Method",
     "JointLimits", "SerialChain", "nasa_4dof", "chain_from_urdf",
     "Plan", "PlanSummary", "PlanResult", "plan", "plan_cases", "plan_with_baseline",

@@ -47,3 +47,9 @@ class JointLimitViolation(PlanningError):
     """No plan of the method keeps within the joint position, velocity, acceleration and effort limits."""
 
     code = "joint_limits"
+
+
+class PlanningCancelled(PlanningError):
+    """The caller cancelled the plan while it ran (:mod:`base_reaction_planner.core.cancellation`)."""
+
+    code = "cancelled"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from base_reaction_planner.core.errors import InfeasibleTiming, PlanningError
+from base_reaction_planner.core.errors import InfeasibleTiming, PlanningCancelled, PlanningError
 from base_reaction_planner.core.plan import Plan
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.timing.optimised_laws import shortest_law
@@ -36,6 +36,8 @@ def shortest_within_limits(problem: PlanningProblem) -> str:
     """What the time-optimal law along the path (q_r held) says about the limits, as a sentence."""
     try:
         solution = shortest_law(problem)
+    except PlanningCancelled:
+        raise
     except PlanningError as exc:
         return f"no motion along this path meets the limits: {exc}"
     return (f"the shortest motion along this path within the limits (redundant joints held) takes "

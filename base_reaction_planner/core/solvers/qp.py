@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_triangular
 
+from base_reaction_planner.core import cancellation
+
 
 @dataclass(frozen=True)
 class QPResult:
@@ -167,6 +169,7 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, g_rows: np.ndarray, h: n
     limit = max_iterations if max_iterations is not None else 10 * (n + count) + 100
     iterations = 0
     while iterations < limit:
+        cancellation.check()
         excess = normals @ state.x - bounds
         slack = np.where(excess >= -_accepted(tolerance, bounds, norms, state.x), np.inf, excess / norms)
         if state.active:

@@ -22,6 +22,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
+from base_reaction_planner.core import cancellation
 from base_reaction_planner.core.solvers.qp import solve_qp
 
 
@@ -164,6 +165,7 @@ def solve_sqp(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPO
     iterations = 0
     while iterations < options.max_iterations:
         iterations += 1
+        cancellation.check()
         index, rows = jac
         model = _convexified(hess, rows[lam[index] > 0.0])
         diagonal = np.maximum(np.diag(model), 1e-12 * float(np.max(np.diag(model))))

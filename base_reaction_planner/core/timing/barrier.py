@@ -26,6 +26,7 @@ from typing import Callable
 import numpy as np
 from scipy.linalg import LinAlgError, solveh_banded
 
+from base_reaction_planner.core import cancellation
 from base_reaction_planner.core.timing.program import Local, TimingProgram
 
 SHRINK = 30.0
@@ -101,6 +102,7 @@ def solve_barrier(program: TimingProgram, z0: np.ndarray, duration: float | None
         # centring at this μ: loosely (Newton decrement in units of μ) until the last μ
         loose = 0.0 if final else CENTRING * mu
         for _ in range(60):
+            cancellation.check()
             if steps >= max_newton:
                 return BarrierResult(z, program.objective_value(z), mu * nu, steps, False)
             local = program.objective_local(z).add(program.barrier_local(z), mu)

@@ -25,7 +25,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights
-from base_reaction_planner.core.errors import InfeasibleTiming, JointLimitViolation, PlanningError
+from base_reaction_planner.core.errors import (
+    InfeasibleTiming,
+    JointLimitViolation,
+    PlanningCancelled,
+    PlanningError,
+)
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.timing.barrier import BarrierResult, SolverFailure, solve_barrier
 from base_reaction_planner.core.timing.coefficients import (
@@ -209,6 +214,8 @@ def _fixed_duration_start(setup: _Setup, duration: float) -> np.ndarray:
 def _shortest_duration_text(setup: _Setup) -> str:
     try:
         solution = _time_optimal(setup)
+    except PlanningCancelled:
+        raise
     except PlanningError as exc:
         return f"no duration meets them ({exc})"
     return f"the shortest motion within them takes {solution.law.duration:.6g} s (timing: time_optimal)"

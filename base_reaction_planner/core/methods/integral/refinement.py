@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from base_reaction_planner.core import cancellation
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import JointLimitViolation, PlanningError
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
@@ -264,6 +265,7 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
     guess = None  # (t, q) of the last level's solution at its nodes
     regularisation = 0.0
     while True:
+        cancellation.check()
         nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation)
         red = nlp.sens.red
         if not levels:  # ε from J of the fixed motion (q_r held), the same on every level

@@ -7,6 +7,8 @@ from typing import Callable
 
 import numpy as np
 
+from base_reaction_planner.core import cancellation
+
 
 @dataclass(frozen=True)
 class SearchResult:
@@ -60,6 +62,7 @@ def hooke_jeeves(
         f_base = f(base)
         step = float(initial_step)
         while step >= tolerance:
+            cancellation.check()
             x_new, f_new = explore(base, f_base, step)
             if f_new < f_base:
                 while True:
