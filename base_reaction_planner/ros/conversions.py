@@ -64,6 +64,7 @@ ERROR_CONSTANTS = {
     'infeasible_timing': 'INFEASIBLE_TIMING',
     'singular_path': 'SINGULAR_PATH',
     'joint_limits': 'JOINT_LIMITS',
+    'cancelled': 'CANCELLED',
 }
 """``PlanningError.code`` → name of the response constant; anything else is INTERNAL_ERROR."""
 

@@ -32,12 +32,23 @@ playback timer each have their own group, so the latest joint state is taken
 in, and a running playback continues, while a request is being planned.
 Parameter changes are served by the node's default group; each request plans
 with the configuration (parameters and arm) in force when it starts.
+
+Shutdown (``planner_node`` on SIGINT or SIGTERM, e.g. Ctrl-C or ``ros2 launch``
+stopping it): the node stops serving (:meth:`PlannerNode.stop_serving`): the
+running plan is cancelled (:mod:`base_reaction_planner.core.cancellation`) and
+answered ``CANCELLED``, "node shutting down: the plan was cancelled", a request
+taken after that is answered at once the same way ("... the request was not
+planned"); then the executor, the node and the ROS context are shut down, in
+that order, and the process exits 0, within about a second of the signal.
 """
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
 import threading
+import time
 import traceback
 from dataclasses import dataclass
 
@@ -49,11 +60,12 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.logging import get_logger
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 
 from base_reaction_planner import parameters
-from base_reaction_planner.core import planner
-from base_reaction_planner.core.errors import PlanningError
+from base_reaction_planner.core import cancellation, planner
+from base_reaction_planner.core.errors import PlanningCancelled, PlanningError
 from base_reaction_planner.core.model import joint_limits
 from base_reaction_planner.ros import conversions as conv
 from base_reaction_planner.ros.parameter_declarations import (
@@ -71,6 +83,13 @@ plan at once (201 samples for the report's example): subscribers that want
 every sample of a burst need a depth at least the number of samples."""
 PLAYBACK_PERIOD = 0.005
 """Tick of the realtime playback timer [s]; each tick publishes every sample that is due."""
+SHUTDOWN_GRACE = 2.0
+"""Seconds a shutdown gives the running plan to stop and its answer to be handed to rclpy."""
+SHUTDOWN_DRAIN = 0.1
+"""After that, the executor spins on until no request was answered for this long [s] (at most
+:data:`SHUTDOWN_GRACE` more): the answers leave, and requests already received are answered."""
+CANCELLED_PLAN = 'node shutting down: the plan was cancelled'
+CANCELLED_REQUEST = 'node shutting down: the request was not planned'
 
 @dataclass
 class _Playback:
@@ -92,6 +111,10 @@ class PlannerNode(Node):
         self._playback_lock = threading.Lock()
         self._latest_joint_state = None
         self._playback: _Playback | None = None
+        self._requests = threading.Condition()  # guards the two below
+        self._running: set[cancellation.CancellationToken] = set()  # one per request being served
+        self._answered = 0  # requests served so far
+        self._stopping = False
 
         self._candidate: parameters.Configuration | None = None  # checked by the last parameter change
         try:
@@ -240,12 +263,64 @@ class PlannerNode(Node):
     # ------------------------------------------------------------ service
 
     def _serve(self, request, response):
+        token = cancellation.CancellationToken()
+        with self._requests:
+            if self._stopping:
+                token.cancel(CANCELLED_REQUEST)
+            self._running.add(token)
+        try:
+            return self._plan(request, response, token)
+        finally:
+            with self._requests:
+                self._running.discard(token)
+                self._answered += 1
+                self._requests.notify_all()
+
+    def requests_in_progress(self) -> int:
+        """How many requests are being served now (0 or 1: they are served one at a time)."""
+        with self._requests:
+            return len(self._running)
+
+    def requests_answered(self) -> int:
+        """How many requests were served since the node started."""
+        with self._requests:
+            return self._answered
+
+    def stop_serving(self, timeout: float = SHUTDOWN_GRACE) -> bool:
+        """Cancel the running plan and refuse new requests (CANCELLED, "node shutting down ...").
+
+        Returns once the running request's answer is handed to rclpy (its
+        callback returned and rclpy sent the response), True; False if that
+        did not happen within ``timeout`` seconds. Not undone: the node is
+        going away.
+        """
+        deadline = time.monotonic() + timeout
+        with self._requests:
+            self._stopping = True
+            for token in self._running:
+                token.cancel(CANCELLED_PLAN)
+            if not self._requests.wait_for(lambda: not self._running, timeout):
+                return False
+        # rclpy sends the response after the callback returned, and only then frees the callback group
+        while not self._service_group.can_execute(self._service):
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.002)
+        return True
+
+    def _plan(self, request, response, token: cancellation.CancellationToken):
         configuration = self.configuration()
         joint_state = self.latest_joint_state()
         try:
-            resolved = conv.resolve_request(request, configuration, joint_state)
-            result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost)
+            token.check()
+            with cancellation.scope(token):
+                resolved = conv.resolve_request(request, configuration, joint_state)
+                result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost)
             conv.fill_response(response, resolved, result)
+        except PlanningCancelled as exc:
+            conv.fill_error(response, exc)
+            self.get_logger().info(f'request cancelled: {exc}')
+            return response
         except PlanningError as exc:
             conv.fill_error(response, exc)
             self.get_logger().info(f'request refused ({exc.code}): {exc}')
@@ -311,28 +386,89 @@ class PlannerNode(Node):
 
 
 def main(args=None) -> int:
-    """Console script ``planner_node``: spin the node until Ctrl-C / shutdown."""
-    rclpy.init(args=args)
+    """Console script ``planner_node``: serve until SIGINT / SIGTERM, then stop in order (module doc).
+
+    The node, not rclpy, handles both signals, so the context stays valid
+    while the node winds down (the answer to the cancelled request can still
+    be sent, rosout still works) and a second signal (``ros2 launch``
+    forwards Ctrl-C to a process that the terminal has already sent it to)
+    changes nothing. 0 after a signal or an external shutdown; 1 if the node
+    cannot start, the executor failed, or the running plan did not stop
+    within :data:`SHUTDOWN_GRACE` (then the process ends at once, without
+    waiting for it).
+    """
+    stop = threading.Event()
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        return _serve_until(stop)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _drain(node: PlannerNode) -> bool:
+    """Spin on (the executor's thread does) until no request was answered for SHUTDOWN_DRAIN s; False if one
+    taken meanwhile was still not answered after SHUTDOWN_GRACE s."""
+    deadline = time.monotonic() + SHUTDOWN_GRACE
+    answered = node.requests_answered()
+    while True:
+        time.sleep(SHUTDOWN_DRAIN)
+        if node.requests_answered() == answered and node.requests_in_progress() == 0:
+            return True
+        if not node.stop_serving(max(deadline - time.monotonic(), 0.0)):
+            return False
+        answered = node.requests_answered()
+
+
+def _serve_until(stop: threading.Event) -> int:
+    logger = get_logger(parameters.NODE_NAME)
     node = None
     executor = None
+    failure: list[BaseException] = []
+
+    def spin():
+        try:
+            executor.spin()
+        except ExternalShutdownException:
+            pass
+        except BaseException as exc:  # noqa: BLE001 - reported by the main thread
+            failure.append(exc)
+
     try:
         try:
             node = PlannerNode()
         except parameters.ConfigError as exc:
-            get_logger(parameters.NODE_NAME).error(f'cannot start: {exc}')
+            logger.error(f'cannot start: {exc}')
             return 1
+        logger = node.get_logger()
         executor = MultiThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spinner = threading.Thread(target=spin, name='executor', daemon=True)
+        spinner.start()
+        while not stop.wait(0.25) and spinner.is_alive():
+            pass
+        if not stop.is_set():  # the executor ended by itself: the context was shut down, or it failed
+            if failure:
+                exc = failure[0]
+                logger.error('executor failed: ' + ''.join(traceback.format_exception(exc)).rstrip())
+                return 1
+            return 0
+        logger.info('shutting down: stop serving, cancel the running plan')
+        if not node.stop_serving(SHUTDOWN_GRACE) or not _drain(node):
+            logger.error(f'the running plan did not stop within {SHUTDOWN_GRACE:g} s: exiting without answering it')
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(1)  # the plan's worker thread would keep the interpreter alive until the plan ends
+        return 0
     finally:
         if executor is not None:
             executor.shutdown()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
 
 
 if __name__ == '__main__':
