@@ -8,7 +8,7 @@
 #   make run     start the planner node with config/nasa_4dof.yaml
 #                (another arm: make run PARAMS=config/space_arm_7dof.yaml URDF=config/space_arm_7dof.urdf)
 #   make demo    tools/demo.py
-#   make bench   benchmarks/run.py, service_call.py, space_arm.py, timing.py, service_load.py
+#   make bench   benchmarks/run.py, service_call.py, space_arm.py, timing.py, service_load.py, cancellation.py
 #   make mutate  mutation testing of core/ (mutmut; slow, not in CI)
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
@@ -49,6 +49,9 @@ PARAMS ?= config/nasa_4dof.yaml
 # A URDF file for robot_description (empty: the params file's robot model).
 URDF ?=
 ROBOT_DESCRIPTION_PARAMS := $(BUILD)/robot_description.yaml
+# setup.py's console scripts, also linked into $(VENV)/lib/base_reaction_planner/ for `ros2 run` / launch
+EXECUTABLES := planner_node base-reaction-plan
+EXECUTABLE_LINKS := $(addprefix $(VENV)/lib/base_reaction_planner/,$(EXECUTABLES))
 
 # File stamps: each step reruns only when its inputs change.
 STAMP_REQS := $(VENV)/.stamp-requirements
@@ -57,7 +60,7 @@ STAMP_PKG := $(VENV)/.stamp-package
 
 .PHONY: venv test lint pytest run demo bench mutate lock clean ros-env
 
-venv: $(STAMP_PKG)
+venv: $(STAMP_PKG) $(EXECUTABLE_LINKS)
 
 $(VPY):
 	$(PYTHON) -c 'import sys; assert sys.version_info[:2] >= (3, 11), sys.version' \
@@ -94,11 +97,18 @@ $(STAMP_PKG): $(STAMP_IFACES) setup.py setup.cfg package.xml resource/base_react
 	  [print(p, "->", g(p)) for p in ("base_reaction_planner", "base_reaction_planner_interfaces")]'
 	touch $@
 
-lint: $(STAMP_PKG)
+# `ros2 run` and launch_ros look for a package's executables in <prefix>/lib/<package>/ (colcon's
+# layout); pip writes console scripts to $(VENV)/bin: link them there, relative (the venv stays
+# movable), made when missing (-f: idempotent).
+$(EXECUTABLE_LINKS): | $(STAMP_PKG)
+	mkdir -p $(@D)
+	ln -sfn ../../bin/$(@F) $@
+
+lint: venv
 	$(VENV)/bin/ruff check $(LINT_PATHS)
 
 # pytest exits 5 when it collected no test: that is an error here, not a pass.
-pytest: $(STAMP_PKG)
+pytest: venv
 	@echo "ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE (tests pick their own ROS_DOMAIN_ID)"
 	rc=0; $(VPY) -m pytest -q test || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "error: pytest collected no tests" >&2; fi; \
@@ -106,7 +116,7 @@ pytest: $(STAMP_PKG)
 
 test: lint pytest
 
-run: $(STAMP_PKG)
+run: venv
 	@echo "planner_node: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE"
 ifneq ($(strip $(URDF)),)
 	$(VPY) tools/robot_description_params.py $(URDF) $(ROBOT_DESCRIPTION_PARAMS)
@@ -115,21 +125,22 @@ else
 	$(VENV)/bin/planner_node --ros-args --params-file $(PARAMS)
 endif
 
-demo: $(STAMP_PKG)
+demo: venv
 	$(VPY) tools/demo.py
 
-bench: $(STAMP_PKG)
+bench: venv
 	$(VPY) benchmarks/run.py
 	$(VPY) benchmarks/service_call.py
 	$(VPY) benchmarks/space_arm.py
 	$(VPY) benchmarks/timing.py
 	$(VPY) benchmarks/service_load.py
+	$(VPY) benchmarks/cancellation.py
 
 # Mutation testing of the core (mutmut, in place with backups; by hand, not in CI: hours for all of core/).
 # MUTATE_PATHS narrows it, e.g. make mutate MUTATE_PATHS=base_reaction_planner/core/planner.py
 MUTATE_PATHS ?= base_reaction_planner/core/
 MUTATE_TESTS ?= test/core
-mutate: $(STAMP_PKG)
+mutate: venv
 	rm -f .mutmut-cache
 	$(VENV)/bin/mutmut run --paths-to-mutate $(MUTATE_PATHS) --tests-dir test \
 	  --runner "$(abspath $(VPY)) -m pytest -x -q -p no:cacheprovider $(MUTATE_TESTS)" || true
