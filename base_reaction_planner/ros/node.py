@@ -427,6 +427,7 @@ def _serve_until(stop: threading.Event) -> int:
     logger = get_logger(parameters.NODE_NAME)
     node = None
     executor = None
+    spinner = None
     failure: list[BaseException] = []
 
     def spin():
@@ -466,6 +467,8 @@ def _serve_until(stop: threading.Event) -> int:
     finally:
         if executor is not None:
             executor.shutdown()
+        if spinner is not None:
+            spinner.join(SHUTDOWN_GRACE)  # out of its wait set before the node goes (else: std::terminate)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
