@@ -20,7 +20,12 @@ A thin adapter around the ROS-free core (:mod:`base_reaction_planner.core`):
   unset unless the params file or ``ros2 param set`` gives a value; setting
   one to "not set" removes the override); changes are validated as a whole
   (the would-be parameter set must build a chain, settings and a problem), a
-  bad one is refused with the reason and the old value stays. The robot model
+  bad one is refused with the reason and the old value stays. Values as the ROS 2
+  tools deliver them (``ros2 param load`` / ``set`` re-parse a value's text:
+  ``1e-10`` comes as a string, a dumped ``null`` as 'None'; rcl reads a ``null``
+  at start-up as 'null') are first put back in their kind
+  (:mod:`base_reaction_planner.parameters.cli_values`), so what ``ros2 param
+  dump`` writes loads back, at run time and as ``--params-file``. The robot model
   is ``robot_description`` (URDF) if set, else the DH table; it is built when
   the model's parameters change, not per request.
 
@@ -71,6 +76,7 @@ from base_reaction_planner.ros import conversions as conv
 from base_reaction_planner.ros.parameter_declarations import (
     joint_limit_descriptor,
     parameter_descriptor,
+    retyped,
 )
 from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
@@ -117,6 +123,7 @@ class PlannerNode(Node):
         self._stopping = False
 
         self._candidate: parameters.Configuration | None = None  # checked by the last parameter change
+        self._retype_overrides()
         try:
             self._declare_parameters()
             chain = parameters.build_chain(self._read_parameters())
@@ -127,6 +134,7 @@ class PlannerNode(Node):
         except parameters.ConfigError:
             self.destroy_node()
             raise
+        self.add_pre_set_parameters_callback(self._before_set_parameters)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._after_set_parameters)
 
@@ -152,6 +160,14 @@ class PlannerNode(Node):
 
     # ------------------------------------------------------------ parameters
 
+    def _retype_overrides(self) -> None:
+        """Start-up values (params files, ``-p``) as their parameters' kinds: rcl reads a dumped ``null`` as the
+        string 'null' (a ``joint_limits.*`` entry not set), ``-p duration:=2`` as an integer (a float)."""
+        overrides = getattr(self, '_parameter_overrides', None)
+        if overrides:
+            for name, parameter in list(overrides.items()):
+                overrides[name] = retyped(parameter)
+
     def _declare_parameters(self) -> None:
         for spec in parameters.PARAMETERS:
             default = list(spec.default) if isinstance(spec.default, list) else spec.default
@@ -175,7 +191,8 @@ class PlannerNode(Node):
     def _check_no_unknown_overrides(self, chain) -> None:
         """A params-file key (or override) that no parameter declares is an error, not ignored."""
         overrides = getattr(self, '_parameter_overrides', {}) or {}
-        unknown = sorted(name for name in overrides if not self.has_parameter(name))
+        unknown = sorted(name for name, parameter in overrides.items() if not self.has_parameter(name)
+                         and not (joint_limits.is_joint_limit(name) and parameter.value is None))  # not set: nothing
         limits = [name for name in unknown if joint_limits.is_joint_limit(name)]
         if limits:
             try:
@@ -220,6 +237,15 @@ class PlannerNode(Node):
                     params.pop(param.name, None)
                 else:
                     params[param.name] = parameters.check_value(param.name, param.value)
+
+    def _before_set_parameters(self, changes) -> list:
+        """Changes as the ROS 2 tools meant them, before rclpy checks their types (every set from outside).
+
+        ``ros2 param load`` / ``set`` re-parse values as text: ``1e-10`` (a
+        dumped float) arrives as a string, a dumped null as 'None'
+        (:func:`~base_reaction_planner.ros.parameter_declarations.retyped`).
+        """
+        return [retyped(p) for p in changes]
 
     def _on_set_parameters(self, changes) -> SetParametersResult:
         """Check the parameter set the changes would make (the arm rebuilt only if a model entry changes)."""
