@@ -7,6 +7,12 @@
 ``--params-file``: a URDF is too long and too full of quotes for ``-p
 robot_description:=...`` on a command line (ROS parses that value as YAML).
 The launch file reads the URDF itself (argument ``urdf``).
+
+The file is for start-up (``--params-file``, rcl's parser reads it once).
+``ros2 param load`` cannot load it into a running node: rclpy parses each
+value's text a second time as YAML, and a URDF fails (ScannerError) or loses
+its line breaks; use ``load_parameters NODE ARM.yaml --urdf ARM.urdf`` (this
+package's console script) for a running node.
 """
 
 from __future__ import annotations
@@ -20,9 +26,11 @@ def params_text(urdf: str) -> str:
     """The params file: every node (``/**``) gets ``robot_description`` = the URDF text.
 
     The text is written as a double-quoted YAML scalar (JSON's string syntax is
-    YAML's), so no character of the URDF needs care.
+    YAML's), so no character of the URDF needs care; non-ASCII characters as
+    themselves (UTF-8): JSON would write one beyond U+FFFF as a surrogate pair
+    (``\\ud83d\\ude80``), which YAML parsers, rcl's and PyYAML, refuse.
     """
-    return f"/**:\n  ros__parameters:\n    robot_description: {json.dumps(urdf)}\n"
+    return f"/**:\n  ros__parameters:\n    robot_description: {json.dumps(urdf, ensure_ascii=False)}\n"
 
 
 def main(argv: list[str]) -> int:
