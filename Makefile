@@ -50,7 +50,7 @@ PARAMS ?= config/nasa_4dof.yaml
 URDF ?=
 ROBOT_DESCRIPTION_PARAMS := $(BUILD)/robot_description.yaml
 # setup.py's console scripts, also linked into $(VENV)/lib/base_reaction_planner/ for `ros2 run` / launch
-EXECUTABLES := planner_node base-reaction-plan
+EXECUTABLES := planner_node base-reaction-plan load_parameters
 EXECUTABLE_LINKS := $(addprefix $(VENV)/lib/base_reaction_planner/,$(EXECUTABLES))
 
 # File stamps: each step reruns only when its inputs change.

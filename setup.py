@@ -35,6 +35,7 @@ setup(
         'console_scripts': [
             'planner_node = base_reaction_planner.ros.node:main',
             'base-reaction-plan = base_reaction_planner.cli.main:main',
+            'load_parameters = base_reaction_planner.ros.load_parameters:main',
         ],
     },
 )

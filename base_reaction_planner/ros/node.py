@@ -243,9 +243,39 @@ class PlannerNode(Node):
 
         ``ros2 param load`` / ``set`` re-parse values as text: ``1e-10`` (a
         dumped float) arrives as a string, a dumped null as 'None'
-        (:func:`~base_reaction_planner.ros.parameter_declarations.retyped`).
+        (:func:`~base_reaction_planner.ros.parameter_declarations.retyped`). And the
+        ``joint_limits.*`` entries of the arm the changes build are declared, so that
+        one atomic set can carry a new arm with its limits; entries of joints it
+        lacks stay undeclared (rclpy refuses them). If the changes build no arm,
+        those entries are left out: the set is refused for the arm's reason.
         """
-        return [retyped(p) for p in changes]
+        changes = [retyped(p) for p in changes]
+        new = [p.name for p in changes
+               if joint_limits.is_joint_limit(p.name) and p.value is not None and not self.has_parameter(p.name)]
+        if not new:
+            return changes
+        joints = self._joints_after(changes)
+        if joints is None:
+            return [p for p in changes if p.name not in new]
+        for name in new:
+            try:
+                joint, _ = joint_limits.split_name(name)
+            except joint_limits.JointLimitsError:
+                continue
+            if joint in joints:
+                self.declare_parameter(name, None, joint_limit_descriptor(name), ignore_override=True)
+        return changes
+
+    def _joints_after(self, changes) -> tuple[str, ...] | None:
+        """The joints of the arm the model entries among ``changes`` build; None if they build none."""
+        params = self.parameters_snapshot()
+        model = [p for p in changes if p.name in parameters.MODEL_PARAMETERS]
+        try:
+            self._apply(params, model)
+            return parameters.build_chain({k: v for k, v in params.items()
+                                           if not joint_limits.is_joint_limit(k)}).joint_names
+        except parameters.ConfigError:
+            return None
 
     def _on_set_parameters(self, changes) -> SetParametersResult:
         """Check the parameter set the changes would make (the arm rebuilt only if a model entry changes)."""
@@ -272,9 +302,17 @@ class PlannerNode(Node):
             self._configuration = candidate
         if candidate.chain is not current.chain:
             self.get_logger().info(parameters.model_summary(params, candidate.chain))
+            self._undeclare_joint_limits_of_other_joints(candidate.chain)
         elif not any(joint_limits.is_joint_limit(p.name) and p.value is None for p in changes):
             return  # an unset entry is undeclared by rclpy: declared again below
         self._declare_joint_limits(candidate.chain, use_overrides=False)  # declaring runs the callbacks
+
+    def _undeclare_joint_limits_of_other_joints(self, chain) -> None:
+        """Unset ``joint_limits.*`` entries of joints ``chain`` lacks (the previous arm's) are no parameters of it."""
+        for suffix, param in self.get_parameters_by_prefix(joint_limits.PREFIX.rstrip('.')).items():
+            name = joint_limits.PREFIX + suffix
+            if param.value is None and joint_limits.split_name(name)[0] not in chain.joint_names:
+                self.undeclare_parameter(name)
 
     # ------------------------------------------------------------ joint_states
 

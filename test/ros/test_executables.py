@@ -25,7 +25,7 @@ from helpers.paths import ROOT
 from helpers.ros_rig import PARAMS_FILE, unique_namespace, wait_for
 
 PACKAGE = 'base_reaction_planner'
-EXECUTABLES = ('planner_node', 'base-reaction-plan')
+EXECUTABLES = ('planner_node', 'base-reaction-plan', 'load_parameters')
 
 
 @pytest.fixture(scope='module')
