@@ -375,7 +375,10 @@ def run(argv) -> int:
 
     # Method-independent problems (bad start, goal out of reach, timing) fail here once, not once per method,
     # in the planner's error precedence.
-    problem = configuration.problem(timing="cycloid", goal_orientation=args.goal_orientation)
+    problem = configuration.problem(  # a bound given as a flag is the caller's own (not a default)
+        timing="cycloid", goal_orientation=args.goal_orientation,
+        max_acceleration=None if args.max_acceleration is None else params["max_acceleration"],
+        max_angular_acceleration=None if args.max_angular_acceleration is None else params["max_angular_acceleration"])
     check_reach(problem)
     if "cycloid" in timings:
         problem.path()

@@ -30,6 +30,13 @@ from base_reaction_planner.core.timing.law import TimingLaw
 POSE_MIN_JOINTS = 6
 """A pose task needs at least this many joints (J_n is 6 × 6)."""
 
+BOUND_NOTE_TOLERANCE = 0.01
+"""A plan remarks on an acceleration bound it does not reach (the grid bounds the cycloid's c) only when its
+peak is more than this fraction below it: the output grid itself shows a cycloid's peak within about 1 %."""
+
+ACCELERATION_BOUNDS = ("max_acceleration", "max_angular_acceleration")
+"""The problem's bounds on the speed law, by field name."""
+
 
 @dataclass(frozen=True)
 class PathParameter:
@@ -39,6 +46,7 @@ class PathParameter:
     max_acceleration: float  # the bound on |s̈| [m/s² | rad/s²]
     unit: str  # "m" or "rad"
     bound: str  # which parameter sets the bound, for messages
+    source: str = "max_acceleration"  # the field of the problem the bound comes from (ACCELERATION_BOUNDS)
 
 
 @dataclass(frozen=True)
@@ -61,6 +69,9 @@ class PlanningProblem:
     task: str = POSITION  # what the end effector follows: "position" (its point) or "pose" (point and orientation)
     goal_orientation: np.ndarray | None = None  # pose: the tool frame's (x, y, z, w) in the base frame; None: hold
     max_angular_acceleration: float = REQUEST_DEFAULTS.max_angular_acceleration  # pose: bound on |ω̇| [rad/s²]
+    # of ACCELERATION_BOUNDS, those the caller left at a default (e.g. the node's parameter for a request's 0):
+    # a bound the caller did not ask for is not remarked on when the plan stays below it
+    default_bounds: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
         # Malformed fields first (InvalidRequest), then the start state (InvalidStartState): the first two
@@ -84,6 +95,7 @@ class PlanningProblem:
         object.__setattr__(self, "start_positions", q0)
         object.__setattr__(self, "goal", goal)
         object.__setattr__(self, "redundant_joints", tuple(self.redundant_joints))
+        object.__setattr__(self, "default_bounds", frozenset(self.default_bounds))
         low, high = self.chain.lower_limits, self.chain.upper_limits
         outside = (q0 < low) | (q0 > high)
         if np.any(outside):
@@ -192,11 +204,11 @@ class PlanningProblem:
         if angle == 0.0:
             return linear
         if distance == 0.0:
-            return PathParameter(angle, alpha, "rad", angular)
+            return PathParameter(angle, alpha, "rad", angular, "max_angular_acceleration")
         if self.max_acceleration <= alpha * distance / angle:
             return linear
         return PathParameter(distance, alpha * distance / angle, "m",
-                             f"{angular} (turning {angle:.6g} rad along {distance:.6g} m)")
+                             f"{angular} (turning {angle:.6g} rad along {distance:.6g} m)", "max_angular_acceleration")
 
     def path(self) -> StraightLinePath | PosePath:
         """The straight line of §5 under ``timing_law``, by default the cycloid (eqs. 3–8); for a pose task
@@ -225,16 +237,24 @@ class PlanningProblem:
                 f"max_angular_acceleration is {need:.6g} rad/s^2")
 
     def notes(self) -> tuple[str, ...]:
-        """What a plan of this problem should tell its user about the problem itself (not the method)."""
+        """What a plan of this problem should tell its user about the problem itself (not the method).
+
+        A bound of the caller's own (not in :attr:`default_bounds`) that the cycloid does not reach, by more
+        than :data:`BOUND_NOTE_TOLERANCE`, because the output grid bounds its c: the caller asked for that
+        acceleration. A default bound the plan stays below is an upper limit kept, nothing to remark on
+        (a longer motion than the default's peaks lower).
+        """
         out = []
         law = self.path().timing
         if getattr(law, "capped", False):
             param = self.path_parameter()
-            out.append(
-                f"the cycloid's c is bounded at {law.c:.6g} so that the output grid (every {self.sample_spacing:g} s) "
-                f"resolves the acceleration: peak |s̈| = {law.max_acceleration:.6g} {param.unit}/s^2, below "
-                f"{param.max_acceleration:.6g} {param.unit}/s^2 from {param.bound}"
-            )
+            if (param.source not in self.default_bounds
+                    and law.max_acceleration < (1.0 - BOUND_NOTE_TOLERANCE) * param.max_acceleration):
+                out.append(
+                    f"{param.bound} is not reached: the cycloid peaks at |s̈| = {law.max_acceleration:.6g} "
+                    f"{param.unit}/s^2 (of {param.max_acceleration:.6g} {param.unit}/s^2 allowed), its c is bounded "
+                    f"at {law.c:.6g} so that the output grid (every {self.sample_spacing:g} s) resolves the "
+                    f"acceleration")
         if self.sample_spacing < self.settings.sample_period:
             out.append(f"output every {self.sample_spacing:.6g} s (T / {MIN_SAMPLE_INTERVALS}): a motion of "
                        f"{self.duration:g} s is shorter than {MIN_SAMPLE_INTERVALS} sample periods")

@@ -110,7 +110,8 @@ class Configuration:
                 max_acceleration: float | None = None, time_step: float | None = None, timing: str | None = None,
                 max_base_force: float | None = None, max_base_moment: float | None = None, task: str | None = None,
                 goal_orientation=None, max_angular_acceleration: float | None = None) -> PlanningProblem:
-        """The planning problem of a request: every field given overrides its parameter, ``None`` keeps it."""
+        """The planning problem of a request: every field given overrides its parameter, ``None`` keeps it (and
+        an acceleration bound kept so is one of the problem's ``default_bounds``: not the caller's own)."""
         p = self.params
 
         def pick(value, name):
@@ -124,4 +125,7 @@ class Configuration:
             np.asarray(pick(goal, "goal"), dtype=float), pick(duration, "duration"),
             pick(max_acceleration, "max_acceleration"), tuple(p["robot.redundant_joints"]), settings,
             task=pick(task, "task"), goal_orientation=goal_orientation,
-            max_angular_acceleration=pick(max_angular_acceleration, "max_angular_acceleration"))
+            max_angular_acceleration=pick(max_angular_acceleration, "max_angular_acceleration"),
+            default_bounds=frozenset(name for name, value in (("max_acceleration", max_acceleration),
+                                                              ("max_angular_acceleration", max_angular_acceleration))
+                                     if value is None))

@@ -223,10 +223,12 @@ def resolve_request(request, configuration: Configuration, joint_state=None) -> 
         start, source = start_from_joint_state(joint_state, names), 'joint_states'
     else:
         start, source = np.array(params['start_positions'], dtype=float), 'parameter'
-    problem = configuration.problem(
-        start, None if goal == [0.0, 0.0, 0.0] else goal, duration=duration, max_acceleration=max_acceleration,
+    problem = configuration.problem(  # the bounds a request leaves 0 are the parameters' (not its own)
+        start, None if goal == [0.0, 0.0, 0.0] else goal, duration=duration,
+        max_acceleration=max_acceleration if request.max_acceleration else None,
         time_step=time_step, timing=timing, max_base_force=max_base_force, max_base_moment=max_base_moment, task=task,
-        goal_orientation=goal_orientation, max_angular_acceleration=max_angular_acceleration)
+        goal_orientation=goal_orientation,
+        max_angular_acceleration=max_angular_acceleration if request.max_angular_acceleration else None)
     return ResolvedRequest(problem, method, cost, source, bool(params['trajectory_efforts']))
 
 

@@ -196,6 +196,16 @@ def test_goal_at_the_start_is_the_at_rest_plan(tmp_path, capsys):
     assert any("zero-length motion" in note for note in data["notes"]), data.get("notes")
 
 
+@pytest.mark.parametrize("flag", [False, True], ids=["default_bound", "--max-acceleration"])
+def test_an_unreached_acceleration_bound_is_noted_only_when_given_as_a_flag(tmp_path, capsys, flag):
+    extra = ("--max-acceleration", "2") if flag else ()
+    code, _, err = run_cli(capsys, "--method", "fixed", "--cost", "force", "--no-plots", "--out", tmp_path,
+                           "--duration", "3", *extra)
+    assert code == 0, err
+    notes = json.loads((tmp_path / "fixed_force.json").read_text())["notes"]
+    assert any(note.startswith("max_acceleration 2 m/s^2 is not reached") for note in notes) is flag, notes
+
+
 def test_wrong_count_of_start_positions(tmp_path, capsys):
     code, _, err = run_cli(capsys, "--method", "fixed", "--out", tmp_path, "--start-positions", 0.1, 0.2, 0.3)
     assert code == 2

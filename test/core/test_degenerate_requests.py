@@ -5,7 +5,9 @@
   nanometres away (the report's r_i itself: FK(q₀) is r_i only to 5.9e-9 m)
   is a real, tiny motion, planned without a warning.
 * The cycloid's |c| is bounded so that the output grid resolves its
-  acceleration pulse; the report's example is not touched by the bound.
+  acceleration pulse; the report's example is not touched by the bound. A
+  plan says so when a bound the caller gave is not reached (by more than 1 %),
+  not for a default bound (a longer motion than the default's peaks lower).
 * The error precedence (checks.validate): a request that fails two checks
   reports the earlier one.
 * Counterexamples found by hypothesis (core/test_fuzz.py), kept as plain tests.
@@ -128,6 +130,47 @@ def test_a_huge_acceleration_bound_is_not_reached_and_the_plan_says_so():
     assert not ORACLE.check(motion_of_plan(plan))
     note = [n for n in plan.notes if "bounded" in n]
     assert note and "1000 m/s^2" in note[0] and f"{law.max_acceleration:.6g}" in note[0], plan.notes
+
+
+def _bound_notes(problem) -> list[str]:
+    return [note for note in problem.notes() if "is not reached" in note]
+
+
+def test_a_longer_motion_under_the_default_bound_says_nothing_about_it():
+    """3 s instead of 2 under the parameters' 2 m/s^2: the grid bounds c and the cycloid peaks at half the bound,
+    an upper limit kept. Only a bound the caller gave is remarked on (the same numbers, given: the note)."""
+    default = dataclasses.replace(report_problem(), duration=3.0, default_bounds={"max_acceleration"})
+    law = default.path().timing
+    assert law.capped and law.max_acceleration < 0.51 * REPORT_MAX_ACCELERATION
+    assert default.notes() == ()
+    given = dataclasses.replace(default, default_bounds=frozenset())
+    (note,) = _bound_notes(given)
+    assert note.startswith("max_acceleration 2 m/s^2 is not reached: the cycloid peaks at |s̈| = 1.00494 m/s^2")
+    assert "c is bounded at 0.848038" in note and "every 0.01 s" in note
+    plan = _quiet_plan(default, "fixed")
+    assert not any("is not reached" in n or "bounded" in n for n in plan.notes), plan.notes
+
+
+def test_a_given_bound_is_remarked_on_only_when_the_peak_is_more_than_one_percent_below_it():
+    problem = report_problem()
+    cap = dataclasses.replace(problem, max_acceleration=1e3).path().timing.max_acceleration  # the grid's limit
+    for bound, remarked in ((cap / 0.995, False), (cap / 0.98, True)):
+        law = dataclasses.replace(problem, max_acceleration=bound).path().timing
+        assert law.capped and law.max_acceleration == pytest.approx(cap, rel=1e-9)
+        assert bool(_bound_notes(dataclasses.replace(problem, max_acceleration=bound))) is remarked, bound
+
+
+def test_the_turn_s_bound_is_remarked_on_when_given_and_not_as_a_default():
+    """A turn in place is timed by max_angular_acceleration: the note names it, if the caller gave it."""
+    from helpers.space_arm import START, arm_problem
+
+    start = kin.forward_kinematics(arm_problem().chain, START)
+    given = arm_problem(goal=start, turn=(0.0, 0.05, 0.0), max_angular_acceleration=50.0)
+    assert given.path_parameter().source == "max_angular_acceleration" and given.path().timing.capped
+    (note,) = _bound_notes(given)
+    assert note.startswith("max_angular_acceleration 50 rad/s^2 is not reached")
+    assert _bound_notes(dataclasses.replace(given, default_bounds={"max_angular_acceleration"})) == []
+    assert _bound_notes(dataclasses.replace(given, default_bounds={"max_acceleration"})) == [note]
 
 
 @pytest.mark.parametrize("root", ["upper", "lower"])

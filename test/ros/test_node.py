@@ -451,7 +451,18 @@ def test_goal_at_the_report_start_point_is_planned_by_every_method(planner, para
     plan, baseline = core_plan(params, goal=fields['goal'], method=method, time_step=fields['time_step'] or None)
     assert_response_matches_plan(response, plan, baseline)
     assert response.peak_force < 1e-6
-    assert 'bounded' in response.message
+    assert 'is not reached' not in response.message  # the bound is the parameter's, not the request's
+
+
+@pytest.mark.parametrize('given', [False, True], ids=['default_bound', 'requested_bound'])
+def test_an_unreached_acceleration_bound_is_remarked_on_only_when_the_request_gave_it(planner, params, given):
+    """A 3 s motion peaks at 1.005 m/s^2 (the grid bounds the cycloid's c); the bound is 2 m/s^2 either way."""
+    response = planner.call(method='fixed', cost='force', duration=3.0,
+                            max_acceleration=params['max_acceleration'] if given else 0.0)
+    assert response.success, response.message
+    assert ('max_acceleration 2 m/s^2 is not reached: the cycloid peaks at |s̈| = 1.00494 m/s^2'
+            in response.message) is given, response.message
+    assert 'bounded' in response.message if given else 'bounded' not in response.message
 
 
 @pytest.mark.parametrize('method', ['global', 'local', 'report', 'fixed', 'pinv'])
