@@ -71,7 +71,7 @@ from sensor_msgs.msg import JointState
 from base_reaction_planner import parameters
 from base_reaction_planner.core import cancellation, planner
 from base_reaction_planner.core.errors import PlanningCancelled, PlanningError
-from base_reaction_planner.core.model import joint_limits
+from base_reaction_planner.core.model import compiled, joint_limits
 from base_reaction_planner.ros import conversions as conv
 from base_reaction_planner.ros.parameter_declarations import (
     joint_limit_descriptor,
@@ -503,6 +503,11 @@ def _serve_until(stop: threading.Event) -> int:
             failure.append(exc)
 
     try:
+        started = time.monotonic()
+        if not stop.is_set() and compiled.warm_up():  # the first plan would load them: not cancellable
+            logger.info(f'compiled kernels loaded ({time.monotonic() - started:.2f} s)')
+        if stop.is_set():
+            return 0
         try:
             node = PlannerNode()
         except parameters.ConfigError as exc:

@@ -62,6 +62,14 @@ def call_fresh(client, request, attempts: int = 3, timeout: float = TIMEOUT / 3)
                 raise
 
 
+def compile_kernels() -> None:
+    """Have the compiled kernels on disk before a ``planner_node`` process starts: it loads them before it serves,
+    and compiling them (once per installation, tens of seconds) would otherwise happen in the child."""
+    from base_reaction_planner.core.model import compiled
+
+    compiled.warm_up()
+
+
 def unique_namespace(prefix: str = 'brp') -> str:
     return f'/{prefix}_{os.getpid()}_{next(_counter)}'
 

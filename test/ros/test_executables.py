@@ -22,7 +22,7 @@ import time
 import pytest
 
 from helpers.paths import ROOT
-from helpers.ros_rig import PARAMS_FILE, unique_namespace, wait_for
+from helpers.ros_rig import PARAMS_FILE, compile_kernels, unique_namespace, wait_for
 
 PACKAGE = 'base_reaction_planner'
 EXECUTABLES = ('planner_node', 'base-reaction-plan', 'load_parameters')
@@ -70,6 +70,7 @@ def test_the_links_are_relative_and_make_keeps_them(libexec):
 def test_ros2_run_s_planner_node_starts_and_stops(libexec):
     """``ros2 run base_reaction_planner planner_node --ros-args --params-file ...`` runs this file with these
     arguments (ros2run ``run_executable``): it serves, and SIGINT ends it cleanly."""
+    compile_kernels()
     executable = shutil.which('planner_node', path=libexec)
     env = dict(os.environ, PYTHONUNBUFFERED='1')
     assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST' and 1 <= int(env['ROS_DOMAIN_ID']) <= 101

@@ -35,6 +35,7 @@ from helpers.ros_rig import (
     assert_response_matches_plan,
     call,
     call_fresh,
+    compile_kernels,
     core_plan,
     make_request,
     stamps_ns,
@@ -569,6 +570,7 @@ def test_concurrent_requests_from_several_clients(rig, planner, params, srv):
 
 
 def test_console_script_serves_and_stops_cleanly_on_sigint(rig, srv):
+    compile_kernels()
     script = Path(sys.executable).with_name('planner_node')
     command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.ros.node']
     namespace = unique_namespace('brp_proc')

@@ -29,7 +29,15 @@ import yaml
 
 from base_reaction_planner import parameters
 from helpers.paths import ROOT
-from helpers.ros_rig import TIMEOUT, RosRig, call_fresh, make_request, unique_namespace, wait_for
+from helpers.ros_rig import (
+    TIMEOUT,
+    RosRig,
+    call_fresh,
+    compile_kernels,
+    make_request,
+    unique_namespace,
+    wait_for,
+)
 
 ARM_PARAMS = ROOT / 'config' / 'space_arm_7dof.yaml'
 ARM_URDF = ROOT / 'config' / 'space_arm_7dof.urdf'
@@ -65,11 +73,8 @@ def arm_files(tmp_path_factory):
 
 @pytest.fixture(scope='module')
 def compiled_kernels():
-    """The global method's compiled kernels on disk before a child process plans (compiling is not cancellable)."""
-    from base_reaction_planner.core import planner
-    from helpers.planning_fixtures import report_problem
-
-    planner.plan(report_problem(), 'global', 'force')
+    """The global method's compiled kernels loaded (and on disk for the child processes): not cancellable."""
+    compile_kernels()
 
 
 def _responses(futures):

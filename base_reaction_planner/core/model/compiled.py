@@ -331,3 +331,23 @@ def path_outputs(chain, frames, jac, node: np.ndarray, q: np.ndarray, v: np.ndar
                    (chain.is_revolute, red, non),
                    (chain.masses, chain.centres_of_mass, chain.inertias, chain.gravity), out)
     return out
+
+
+def warm_up() -> bool:
+    """Load the kernels now (compiling them, once per installation), for real and complex states, rather than
+    inside the first plan: importing Numba and loading its cache takes a second or more, time a running plan
+    cannot be cancelled in. False (and nothing done) when the kernels are not used."""
+    if not enabled():
+        return False
+    from base_reaction_planner.core.model.reference_arm import nasa_4dof  # noqa: PLC0415 - a small chain
+
+    chain = nasa_4dof()
+    n, m = 2, chain.dof
+    red, non = np.array([3]), np.array([0, 1, 2])
+    for dtype in (float, complex):  # as the optimiser calls them: real states, and complex-step ones throughout
+        q = np.zeros((n, m), dtype=dtype)
+        jac = np.tile(np.eye(3, m), (n, 1, 1)).astype(dtype)
+        zeros = np.zeros((n, 3))
+        path_outputs(chain, frames(chain, q), jac, np.arange(n), q, zeros, zeros, np.zeros((n, 1)), np.zeros((n, 1)),
+                     red, non)
+    return True

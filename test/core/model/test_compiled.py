@@ -72,3 +72,33 @@ def test_a_global_plan_is_the_same_both_ways(monkeypatch):
     fast = planner.plan(seven_problem(global_max_intervals=8), "global", "moment")
     assert fast.summary.cost_integral == pytest.approx(reference.summary.cost_integral, rel=1e-9)
     np.testing.assert_allclose(fast.positions, reference.positions, atol=1e-8)
+
+
+_WARM_UP_PROBE = r"""
+import json, sys
+from base_reaction_planner.core import planner
+from base_reaction_planner.core.model import compiled
+from helpers.planning_fixtures import report_problem
+assert compiled.warm_up()
+kernel, frames = compiled._compiled()
+before = {"kernel": len(kernel.signatures), "frames": len(frames.signatures)}
+planner.plan(report_problem(), "global", "force")
+print(json.dumps({"before": before, "after": {"kernel": len(kernel.signatures), "frames": len(frames.signatures)}}))
+"""
+
+
+def test_warm_up_loads_every_kernel_a_global_plan_uses():
+    """In a fresh process (here the kernels are loaded already): a plan after warm_up() needs no kernel of its own,
+    so none of its time goes into loading (or compiling) one, time a plan cannot be cancelled in."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from helpers.paths import ROOT
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "test"), os.environ.get("PYTHONPATH", "")]))
+    out = subprocess.run([sys.executable, "-c", _WARM_UP_PROBE], capture_output=True, text=True, timeout=600,
+                         env=env, check=True).stdout
+    counts = json.loads(out.strip().splitlines()[-1])
+    assert counts["before"] == counts["after"] and counts["before"]["kernel"] == 2, counts
