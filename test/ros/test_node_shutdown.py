@@ -156,3 +156,26 @@ def test_console_script_answers_and_exits_on_a_signal_during_a_long_plan(rig, ar
         if child.poll() is None:
             child.kill()
             child.communicate(timeout=10)
+
+
+def test_stop_serving_says_so_when_the_plan_does_not_stop_in_time(rig, srv, monkeypatch):
+    """A plan that does not check (here: one second of sleep) is waited for up to the timeout, then reported."""
+    from base_reaction_planner.core import planner as core_planner
+
+    def uncancellable(*args, **kwargs):
+        time.sleep(1.0)
+        raise RuntimeError('done sleeping')
+
+    planner = rig.start_planner()
+    try:
+        monkeypatch.setattr(core_planner, 'plan_with_baseline', uncancellable)
+        future = planner.client.call_async(make_request(method='fixed'))
+        wait_for(lambda: planner.node.requests_in_progress() == 1, what='the plan to start')
+        started = time.monotonic()
+        assert planner.node.stop_serving(timeout=0.2) is False
+        assert 0.2 <= time.monotonic() - started < 0.9
+        wait_for(future.done, what='the answer')
+        assert future.result().error_code == srv.Response.INTERNAL_ERROR
+        assert planner.node.stop_serving(timeout=1.0) is True
+    finally:
+        planner.close()
