@@ -162,7 +162,8 @@ class CycloidProfile:
             hi = np.where(g > 0.0, p, hi)
             step = g / (1.0 - c * np.cos(p))
             new = p - step
-            outside = (new <= lo) | (new >= hi)
+            # outside the bracket: bisect; but a step below rounding (new = p) is convergence, not a way out
+            outside = ((new <= lo) | (new >= hi)) & (new != p)
             new = np.where(outside, 0.5 * (lo + hi), new)
             done = np.abs(new - p) <= 4 * np.finfo(float).eps * np.maximum(1.0, np.abs(p))
             p = new

@@ -134,7 +134,9 @@ def test_peak_acceleration_and_its_time():
         acc = np.abs(p.evaluate(t)[2])
         assert acc.max() == pytest.approx(A_MAX, rel=1e-6)
         assert acc.max() <= A_MAX * (1 + 1e-12)
-        peaks[root] = t[np.argmax(acc)]
+        # |v̇| is symmetric about T/2 (braking mirrors speeding up): the speeding-up peak is in the first half
+        first_half = t < T / 2
+        peaks[root] = t[first_half][np.argmax(acc[first_half])]
     assert peaks["upper"] == pytest.approx(0.055, abs=0.001)  # the report's root: an early, sharp peak
     assert peaks["lower"] > 0.5  # the other root peaks much later (≈ 0.65 s)
 
