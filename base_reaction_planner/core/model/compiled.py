@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import weakref
 from functools import cache
 
 import numpy as np
@@ -234,41 +235,48 @@ def _kernel(frames, path, rates, joints, bodies, out):
             out[k, 6 + 2 * m + i] = qdd[i]
 
 
+def _frames_row(k, q, base_rot, base_org, place_rot, place_org, axis, rev, skew, skew2, tool_local,
+                rot, org, axes, points, tool, jr):
+    """The frames of row k of q (N, m) into row k of the outputs (Rodrigues per joint); ``jr`` a 3 × 3 work array."""
+    m = q.shape[1]
+    for a in range(3):
+        org[k, 0, a] = base_org[a]
+        for b in range(3):
+            rot[k, 0, a, b] = base_rot[a, b]
+    for i in range(m):
+        for a in range(3):
+            for b in range(3):
+                jr[a, b] = rot[k, i, a, 0] * place_rot[i, 0, b] + rot[k, i, a, 1] * place_rot[i, 1, b] \
+                    + rot[k, i, a, 2] * place_rot[i, 2, b]
+        for a in range(3):
+            points[k, i, a] = org[k, i, a] + rot[k, i, a, 0] * place_org[i, 0] + rot[k, i, a, 1] * place_org[i, 1] \
+                + rot[k, i, a, 2] * place_org[i, 2]
+            axes[k, i, a] = jr[a, 0] * axis[i, 0] + jr[a, 1] * axis[i, 1] + jr[a, 2] * axis[i, 2]
+        if rev[i]:
+            s, c = np.sin(q[k, i]), np.cos(q[k, i])
+            for a in range(3):
+                for b in range(3):
+                    rk = jr[a, 0] * skew[i, 0, b] + jr[a, 1] * skew[i, 1, b] + jr[a, 2] * skew[i, 2, b]
+                    rk2 = jr[a, 0] * skew2[i, 0, b] + jr[a, 1] * skew2[i, 1, b] + jr[a, 2] * skew2[i, 2, b]
+                    rot[k, i + 1, a, b] = jr[a, b] + s * rk + (1.0 - c) * rk2
+                org[k, i + 1, a] = points[k, i, a]
+        else:
+            for a in range(3):
+                for b in range(3):
+                    rot[k, i + 1, a, b] = jr[a, b]
+                org[k, i + 1, a] = points[k, i, a] + axes[k, i, a] * q[k, i]
+    for a in range(3):
+        tool[k, a] = rot[k, m, a, 0] * tool_local[0] + rot[k, m, a, 1] * tool_local[1] \
+            + rot[k, m, a, 2] * tool_local[2]
+
+
 def _frames_kernel(q, base_rot, base_org, place_rot, place_org, axis, rev, skew, skew2, tool_local,
                    rot, org, axes, points, tool):
     """Fill the frames of every row of q (N, m); see :func:`.kinematics.chain_frames` (Rodrigues per joint)."""
-    n, m = q.shape
     jr = np.zeros((3, 3), rot.dtype)
-    for k in range(n):
-        for a in range(3):
-            org[k, 0, a] = base_org[a]
-            for b in range(3):
-                rot[k, 0, a, b] = base_rot[a, b]
-        for i in range(m):
-            for a in range(3):
-                for b in range(3):
-                    jr[a, b] = rot[k, i, a, 0] * place_rot[i, 0, b] + rot[k, i, a, 1] * place_rot[i, 1, b] \
-                        + rot[k, i, a, 2] * place_rot[i, 2, b]
-            for a in range(3):
-                points[k, i, a] = org[k, i, a] + rot[k, i, a, 0] * place_org[i, 0] + rot[k, i, a, 1] * place_org[i, 1] \
-                    + rot[k, i, a, 2] * place_org[i, 2]
-                axes[k, i, a] = jr[a, 0] * axis[i, 0] + jr[a, 1] * axis[i, 1] + jr[a, 2] * axis[i, 2]
-            if rev[i]:
-                s, c = np.sin(q[k, i]), np.cos(q[k, i])
-                for a in range(3):
-                    for b in range(3):
-                        rk = jr[a, 0] * skew[i, 0, b] + jr[a, 1] * skew[i, 1, b] + jr[a, 2] * skew[i, 2, b]
-                        rk2 = jr[a, 0] * skew2[i, 0, b] + jr[a, 1] * skew2[i, 1, b] + jr[a, 2] * skew2[i, 2, b]
-                        rot[k, i + 1, a, b] = jr[a, b] + s * rk + (1.0 - c) * rk2
-                    org[k, i + 1, a] = points[k, i, a]
-            else:
-                for a in range(3):
-                    for b in range(3):
-                        rot[k, i + 1, a, b] = jr[a, b]
-                    org[k, i + 1, a] = points[k, i, a] + axes[k, i, a] * q[k, i]
-        for a in range(3):
-            tool[k, a] = rot[k, m, a, 0] * tool_local[0] + rot[k, m, a, 1] * tool_local[1] \
-                + rot[k, m, a, 2] * tool_local[2]
+    for k in range(q.shape[0]):
+        _frames_row(k, q, base_rot, base_org, place_rot, place_org, axis, rev, skew, skew2, tool_local,
+                    rot, org, axes, points, tool, jr)
 
 
 @cache
@@ -277,22 +285,63 @@ def _compiled():
     import numba  # noqa: PLC0415 - optional, and heavy: only when the kernel is used
 
     global _cross, _joint_velocities, _forward_recursion, _joint_accelerations, _body_wrenches
-    global _base_wrench_and_efforts
+    global _base_wrench_and_efforts, _frames_row, _kernel
     _cross = numba.njit(cache=True, inline="always")(_cross)
     _joint_velocities, _forward_recursion, _joint_accelerations, _body_wrenches, _base_wrench_and_efforts = (
         numba.njit(cache=True)(f) for f in (_joint_velocities, _forward_recursion, _joint_accelerations,
                                             _body_wrenches, _base_wrench_and_efforts))
-    return numba.njit(cache=True)(_kernel), numba.njit(cache=True)(_frames_kernel)
+    _frames_row = numba.njit(cache=True)(_frames_row)
+    _kernel = numba.njit(cache=True)(_kernel)
+    return _kernel, numba.njit(cache=True)(_frames_kernel)
 
 
-def _joint_data(chain) -> tuple[np.ndarray, ...]:
-    """(placement rotations, placement offsets, axes, revolute flags, K, K²) per joint, contiguous."""
+_CHAIN_DATA: dict[int, tuple] = {}
+
+
+def _cached(chain, build):
+    """``build(chain)``, computed once per chain object (kept while the chain lives; chains are immutable)."""
+    key = (id(chain), build.__name__)
+    entry = _CHAIN_DATA.get(key)
+    if entry is None or entry[0]() is not chain:
+        entry = (weakref.ref(chain, lambda _ref, key=key: _CHAIN_DATA.pop(key, None)), build(chain))
+        _CHAIN_DATA[key] = entry
+    return entry[1]
+
+
+def _build_joint_data(chain) -> tuple[np.ndarray, ...]:
     place = np.array([link.placement for link in chain.links], dtype=float).reshape(-1, 4, 4)
     axis = np.array([link.axis for link in chain.links], dtype=float).reshape(-1, 3)
     skews = [axis_skews(k) for k in axis]
     return (np.ascontiguousarray(place[:, :3, :3]), np.ascontiguousarray(place[:, :3, 3]), axis,
             np.asarray(chain.is_revolute, dtype=np.bool_), np.array([k for k, _ in skews]).reshape(-1, 3, 3),
             np.array([k2 for _, k2 in skews]).reshape(-1, 3, 3))
+
+
+def _joint_data(chain) -> tuple[np.ndarray, ...]:
+    """(placement rotations, placement offsets, axes, revolute flags, K, K²) per joint, contiguous."""
+    return _cached(chain, _build_joint_data)
+
+
+def _build_kinematics(chain) -> tuple[np.ndarray, ...]:
+    place_rot, place_org, axis, rev, skew, skew2 = _joint_data(chain)
+    return (np.ascontiguousarray(chain.base_transform[:3, :3]), np.ascontiguousarray(chain.base_transform[:3, 3]),
+            place_rot, place_org, axis, rev, skew, skew2, np.ascontiguousarray(chain.tool_transform[:3, 3]))
+
+
+def kinematics_data(chain) -> tuple[np.ndarray, ...]:
+    """What :func:`_frames_row` takes after q: (base rotation, base origin, placement rotations and offsets,
+    axes, revolute flags, K, K², tool point in the last body), contiguous, once per chain."""
+    return _cached(chain, _build_kinematics)
+
+
+def _build_bodies(chain) -> tuple[np.ndarray, ...]:
+    return (np.ascontiguousarray(chain.masses, dtype=float), np.ascontiguousarray(chain.centres_of_mass, dtype=float),
+            np.ascontiguousarray(chain.inertias, dtype=float), np.ascontiguousarray(chain.gravity, dtype=float))
+
+
+def body_data(chain) -> tuple[np.ndarray, ...]:
+    """(masses, centres of mass, inertias, gravity) as :func:`_body_wrenches` takes them, once per chain."""
+    return _cached(chain, _build_bodies)
 
 
 def frames(chain, q: np.ndarray) -> ChainFrames:
@@ -306,10 +355,7 @@ def frames(chain, q: np.ndarray) -> ChainFrames:
     axes = np.empty((n, m, 3), dtype)
     points = np.empty((n, m, 3), dtype)
     tool = np.empty((n, 3), dtype)
-    place_rot, place_org, axis, rev, skew, skew2 = _joint_data(chain)
-    _compiled()[1](q, np.ascontiguousarray(chain.base_transform[:3, :3]), np.ascontiguousarray(chain.base_transform[:3, 3]),
-                   place_rot, place_org, axis, rev, skew, skew2, np.ascontiguousarray(chain.tool_transform[:3, 3]),
-                   rot, org, axes, points, tool)
+    _compiled()[1](q, *kinematics_data(chain), rot, org, axes, points, tool)
     return ChainFrames(rot, org, axes, points, tool)
 
 
@@ -328,6 +374,5 @@ def path_outputs(chain, frames, jac, node: np.ndarray, q: np.ndarray, v: np.ndar
                    (jn_inv, jr, np.asarray(v, dtype=dtype), np.asarray(a, dtype=dtype)),
                    (np.asarray(node, dtype=np.int64), np.asarray(qdr, dtype=dtype), np.asarray(qddr, dtype=dtype),
                     np.asarray(q, dtype=dtype)),
-                   (chain.is_revolute, red, non),
-                   (chain.masses, chain.centres_of_mass, chain.inertias, chain.gravity), out)
+                   (chain.is_revolute, red, non), body_data(chain), out)
     return out
