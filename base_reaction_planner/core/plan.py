@@ -8,8 +8,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights, Objective, combined_weights
-from base_reaction_planner.core.model.kinematics import chain_frames
-from base_reaction_planner.core.model.newton_euler import inverse_dynamics, momentum
+from base_reaction_planner.core.model.kinematics import ChainFrames, chain_frames
+from base_reaction_planner.core.model.newton_euler import Dynamics, inverse_dynamics, momentum
 from base_reaction_planner.core.problem import PlanningProblem
 
 
@@ -168,17 +168,20 @@ class JointMotion:
 def assemble(problem: PlanningProblem, method: str, objective: Objective, motion: JointMotion, started: float, *,
              evaluations: int = 0, jumps: tuple[Jump, ...] = (), steps: StepRecord | None = None,
              executable: bool = True, notes: tuple[str, ...] = (),
-             acceleration_steps: tuple[AccelerationStep, ...] = ()) -> Plan:
+             acceleration_steps: tuple[AccelerationStep, ...] = (), frames: ChainFrames | None = None,
+             dynamics: Dynamics | None = None, targets: np.ndarray | None = None) -> Plan:
     """A method's motion as a :class:`Plan`: the base reaction (Newton–Euler) at every sample, and the summary.
 
     ``started`` = time.perf_counter() when the method started; ``evaluations``:
     base-wrench evaluations it spent; the rest is what the method knows of its
     own motion (velocity jumps, its step record, acceleration steps, notes).
+    A method that has already computed them at the samples passes the frames of q, the dynamics of
+    (q, q̇, q̈) and the path's targets r(t) (``problem.path().evaluate(t)[0]``); they are computed here otherwise.
     """
     t, q, qd, qdd = motion.time, motion.positions, motion.velocities, motion.accelerations
-    dyn = inverse_dynamics(problem.chain, q, qd, qdd)
-    targets = problem.path().evaluate(t)[0]
-    frames = chain_frames(problem.chain, q)
+    dyn = inverse_dynamics(problem.chain, q, qd, qdd) if dynamics is None else dynamics
+    targets = problem.path().evaluate(t)[0] if targets is None else targets
+    frames = chain_frames(problem.chain, q) if frames is None else frames
     summary = summarise(problem, objective, motion, dyn.base_force, dyn.base_moment, frames, targets, started,
                         evaluations, tuple(jumps), tuple(acceleration_steps))
     return Plan(

@@ -24,6 +24,7 @@ from base_reaction_planner.core.errors import (
     PlanningError,
     SingularPath,
 )
+from base_reaction_planner.core.model import compiled, compiled_resolver
 from base_reaction_planner.core.model.chain import SerialChain
 from base_reaction_planner.core.model.kinematics import (
     ChainFrames,
@@ -32,6 +33,7 @@ from base_reaction_planner.core.model.kinematics import (
     chain_motion,
     chain_rates,
 )
+from base_reaction_planner.core.model.newton_euler import Dynamics, inverse_dynamics_of_motion
 from base_reaction_planner.core.task import POSITION, TaskSpace
 
 TASK_DIM = 3
@@ -99,6 +101,9 @@ class Resolver:
     def __post_init__(self) -> None:
         if self.task is None:
             object.__setattr__(self, "task", TaskSpace.of(POSITION, self.chain))
+        # index arrays for the compiled kernels (not fields: they follow from split)
+        object.__setattr__(self, "_red", np.array(self.split.redundant, dtype=np.int64))
+        object.__setattr__(self, "_non", np.array(self.split.nonredundant, dtype=np.int64))
 
     @property
     def dim(self) -> int:
@@ -123,14 +128,40 @@ class Resolver:
                 f"{self.max_condition:.3g}) at q = {np.array2string(q[k], precision=5)}"
             )
 
-    def solve(self, t, targets, qr, qn_guess) -> tuple[np.ndarray, ChainFrames, np.ndarray]:
-        """(q, its frames, J at q): batch Newton on eq. (18), then the singularity check at the solution."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        targets = self.task.targets(targets)
+    def _check_bound(self, bound: np.ndarray, jac: np.ndarray, t: np.ndarray, q: np.ndarray) -> None:
+        """:meth:`_check_condition` of the samples whose bound on cond(J_n) (the compiled kernels') exceeds
+        ``max_condition``: only there can the exact condition number exceed it."""
+        rows = ~(bound <= self.max_condition)
+        if np.any(rows):
+            self._check_condition(jac[rows][:, :, self._non], t[rows], q[rows])
+
+    def _start(self, targets: np.ndarray, qr, qn_guess) -> np.ndarray:
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         q = np.empty((targets.shape[0], self.chain.dof))
         q[:, red] = np.asarray(qr, dtype=float).reshape(targets.shape[0], len(red))
         q[:, non] = np.asarray(qn_guess, dtype=float).reshape(-1, len(non))
+        return q
+
+    def solve(self, t, targets, qr, qn_guess) -> tuple[np.ndarray, ChainFrames, np.ndarray]:
+        """(q, its frames, J at q): batch Newton on eq. (18), then the singularity check at the solution.
+
+        The position task runs compiled (:func:`.compiled_resolver.solve`) when Numba is on; where the kernel
+        fails, the NumPy iteration below decides (and raises the error).
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        targets = self.task.targets(targets)
+        q = self._start(targets, qr, qn_guess)
+        if compiled_resolver.enabled(self.dim, q):
+            found = compiled_resolver.solve(self.chain, q, targets, self._non, self.tolerance, self.max_iterations)
+            if found is not None:
+                q_solved, frames, jac, bound = found
+                self._check_bound(bound, jac, t, q_solved)
+                return q_solved, frames, jac
+        return self._solve_numpy(t, targets, q)
+
+    def _solve_numpy(self, t: np.ndarray, targets: np.ndarray, q: np.ndarray
+                     ) -> tuple[np.ndarray, ChainFrames, np.ndarray]:
+        non = list(self.split.nonredundant)
         for _ in range(self.max_iterations + 1):
             frames = chain_frames(self.chain, q)
             residual = self.task.error(targets, frames)
@@ -169,9 +200,48 @@ class Resolver:
 
     def complete(self, t, r, v, vdot, qr, qdr, qddr, qn_guess) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) on the path from the redundant joints' motion: IK, eq. (19), eq. (20)."""
-        q, frames, jac = self.solve(t, r, qr, qn_guess)
-        qd, qdd, _ = self.rates(frames, jac, v, vdot, qdr, qddr)
-        return q, qd, qdd
+        return self.complete_motion(t, r, v, vdot, qr, qdr, qddr, qn_guess)[:3]
+
+    def complete_motion(self, t, r, v, vdot, qr, qdr, qddr, qn_guess
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray, ChainFrames, Dynamics]:
+        """(q, q̇, q̈, the frames at q, Newton–Euler's base wrench and efforts): :meth:`complete` and the
+        dynamics of the result, in one compiled pass for the position task when Numba is on."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        targets = self.task.targets(r)
+        n = targets.shape[0]
+        red = self._red
+        qdr = np.asarray(qdr).reshape(n, red.size)
+        qddr = np.asarray(qddr).reshape(n, red.size)
+        q = self._start(targets, qr, qn_guess)
+        if compiled_resolver.enabled(self.dim, q, qdr, qddr):
+            v = np.asarray(v, dtype=float).reshape(n, 3)
+            vdot = np.asarray(vdot, dtype=float).reshape(n, 3)
+            found = compiled_resolver.complete(self.chain, q, targets, v, vdot, qdr, qddr, red, self._non,
+                                               self.tolerance, self.max_iterations)
+            if found is not None:
+                out, frames, jac, bound = found
+                q_solved = out[:, 6:6 + self.chain.dof]
+                self._check_bound(bound, jac, t, q_solved)
+                return (*_split_outputs(out, self.chain.dof)[:3], frames, _dynamics(out, self.chain.dof))
+        q, frames, jac = self.solve(t, targets, q[:, red], q[:, self._non])
+        qd, qdd, motion = self.rates(frames, jac, v, vdot, qdr, qddr)
+        return q, qd, qdd, frames, inverse_dynamics_of_motion(self.chain, motion)
+
+    def motion(self, q, v, vdot, qdr, qddr) -> tuple[np.ndarray, np.ndarray, ChainFrames, Dynamics]:
+        """(q̇, q̈, frames, dynamics) at given positions q (N, m) on the path: eqs. (19)–(20), then
+        Newton–Euler; compiled for the position task when Numba is on."""
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        n = q.shape[0]
+        qdr = np.asarray(qdr).reshape(n, self._red.size)
+        qddr = np.asarray(qddr).reshape(n, self._red.size)
+        if compiled_resolver.enabled(self.dim, q, qdr, qddr):
+            frames, jac = compiled_resolver.frames_and_jacobian(self.chain, q)
+            out = compiled.path_outputs(self.chain, frames, jac, np.arange(n), q, np.reshape(v, (n, 3)),
+                                        np.reshape(vdot, (n, 3)), qdr, qddr, self._red, self._non)
+            return (*_split_outputs(out, self.chain.dof)[1:3], frames, _dynamics(out, self.chain.dof))
+        frames = chain_frames(self.chain, q)
+        qd, qdd, motion = self.rates(frames, self.jacobian(frames), v, vdot, qdr, qddr)
+        return qd, qdd, frames, inverse_dynamics_of_motion(self.chain, motion)
 
     def track(self, t, targets, qr, q_start) -> np.ndarray:
         """q along a sampled path from ``q_start``, on q_start's IK branch (continuation).
@@ -281,3 +351,13 @@ class Resolver:
         )
         qdd[:, non] = np.linalg.solve(jac[:, :, non], rhs[:, :, None])[:, :, 0]
         return qdd
+
+
+def _split_outputs(out: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, q̇, q̈) from the compiled kernels' rows [F₀, N₀, q, q̇, q̈, τ]."""
+    return out[:, 6:6 + m], out[:, 6 + m:6 + 2 * m], out[:, 6 + 2 * m:6 + 3 * m]
+
+
+def _dynamics(out: np.ndarray, m: int) -> Dynamics:
+    """Newton–Euler's results from the compiled kernels' rows [F₀, N₀, q, q̇, q̈, τ]."""
+    return Dynamics(base_force=out[:, :3], base_moment=out[:, 3:6], joint_efforts=out[:, 6 + 3 * m:])

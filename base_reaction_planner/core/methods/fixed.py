@@ -25,6 +25,6 @@ def plan_fixed(problem: PlanningProblem, objective: Objective) -> Plan:
     qr = np.tile(problem.start_positions[red], (t.size, 1))
     q = resolver.track(t, r, qr, problem.start_positions)
     zero = np.zeros_like(qr)
-    qd = resolver.velocities(q, v, zero)
-    qdd = resolver.accelerations(q, qd, a, zero)
-    return assemble(problem, "fixed", objective, JointMotion(t, q, qd, qdd), started)
+    qd, qdd, frames, dynamics = resolver.motion(q, v, a, zero, zero)
+    return assemble(problem, "fixed", objective, JointMotion(t, q, qd, qdd), started, frames=frames,
+                    dynamics=dynamics, targets=r)
