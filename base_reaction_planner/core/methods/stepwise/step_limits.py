@@ -36,8 +36,9 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
 
     ``q0``, ``qd0``: q_r and q̇_r at the step start; ``time_to_brake`` = t_b − t₁ ≥ 0 [s];
     ``brake_length`` = L [s]. Where the limits leave no interval (a joint already past
-    what it can undo), one value between the conflicting bounds is returned (lo = hi): the step
-    does what it can, and the finished plan's limit check has the last word.
+    what it can undo), one value between the conflicting bounds, within ±a, is returned (lo = hi): the step
+    does what it can without breaking the acceleration limit, and the finished plan's limit check has the
+    last word.
     """
     lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     velocity, acceleration = np.abs(velocity), np.abs(acceleration)
@@ -56,4 +57,5 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
             lo = np.where(limited, np.maximum(lo, edge), lo)
     empty = lo > hi  # both bounds finite there
     middle = np.where(empty, 0.5 * (np.where(empty, lo, 0.0) + np.where(empty, hi, 0.0)), 0.0)
+    middle = np.clip(middle, -acceleration, acceleration)  # the joint's own limit first: the others are derived
     return np.where(empty, middle, lo), np.where(empty, middle, hi)
