@@ -7,6 +7,7 @@ q̇_r = C_j f(τ), q_r = q_r(t_j) + C_j F(τ) with F = ∫f, q̈_r = C_j ḟ(τ)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -35,8 +36,18 @@ class Segment:
         return self.position + big_f @ c.T, f @ c.T, fdot @ c.T
 
     def end_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_r, q̇_r, q̈_r) at the segment's end (computed once)."""
+        return self._end_state
+
+    @cached_property
+    def _end_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         qr, qdr, qddr = self.evaluate(self.end)
         return qr[0], qdr[0], qddr[0]
+
+    def start_rates(self) -> tuple[np.ndarray, np.ndarray]:
+        """(q̇_r, q̈_r) at the segment's start, τ = 0: c₀ and c₁ (f(0) = [1, 0, …], ḟ(0) = [0, 1, 0, …])."""
+        c = self.coefficients
+        return c[:, 0].copy(), (c[:, 1].copy() if c.shape[1] > 1 else np.zeros(c.shape[0]))
 
 
 def sample_segments(segments: list[Segment], t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -20,12 +20,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
 from math import comb
 
 import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import PlanningError
+from base_reaction_planner.core.methods.stepwise import compiled_search
 from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
 from base_reaction_planner.core.methods.stepwise.piecewise import (
     Segment,
@@ -33,8 +35,9 @@ from base_reaction_planner.core.methods.stepwise.piecewise import (
     shape_functions,
 )
 from base_reaction_planner.core.methods.stepwise.step_limits import acceleration_bounds
+from base_reaction_planner.core.model import compiled_resolver
 from base_reaction_planner.core.model.kinematics import chain_motion
-from base_reaction_planner.core.model.newton_euler import base_wrench
+from base_reaction_planner.core.model.newton_euler import momentum
 from base_reaction_planner.core.path.line import StraightLinePath
 from base_reaction_planner.core.path.pose import PosePath
 from base_reaction_planner.core.plan import (
@@ -51,39 +54,65 @@ from base_reaction_planner.core.redundancy import Resolver
 
 
 class StepProblem:
-    """B(C) at the end of one step, for a batch of candidate coefficient matrices."""
+    """B(C) at the end of one step, for a batch of candidate coefficient matrices.
+
+    ``end``: the path's (r, v, v̇) at t₁ if already known (the step loop evaluates them for every step at once).
+    """
 
     def __init__(self, problem: PlanningProblem, path: StraightLinePath | PosePath, resolver: Resolver, weights: CostWeights,
-                 t0: float, t1: float, q0: np.ndarray, degree: int):
+                 t0: float, t1: float, q0: np.ndarray, degree: int, end: tuple | None = None):
         self.chain = problem.chain
         self.resolver = resolver
         self.t1 = t1
         self.red = list(resolver.split.redundant)
         self.non = list(resolver.split.nonredundant)
         self.q0 = q0
-        r1, v1, a1 = path.evaluate(t1)
-        self.r1, self.v1, self.a1 = r1[0], v1[0], a1[0]
-        big_f, f, fdot = shape_functions(t1 - t0, degree)
-        self.big_f, self.f, self.fdot = big_f[0], f[0], fdot[0]
-        mo = chain_motion(self.chain, q0)
-        jac = resolver.jacobian(mo)[0]
-        jn_inv = np.linalg.inv(jac[:, self.non])
-        self.dr = jn_inv @ resolver.task.error(self.r1, mo)[0]  # J_n⁻¹ Δr of eq. (26)
-        self.null = -jn_inv @ jac[:, self.red]  # −J_n⁻¹ J_r of eq. (26)
+        r1, v1, a1 = path.evaluate(t1) if end is None else end
+        self.r1, self.v1, self.a1 = np.ravel(r1), np.ravel(v1), np.ravel(a1)
+        self.big_f, self.f, self.fdot = _shape_at(float(t1 - t0), int(degree))
         self.evaluations = 0
         self._last = None
         self.sqrt_w = np.sqrt([weights.force] * 3 + [weights.moment] * 3)
 
-    def end_states(self, coefficients: np.ndarray):
-        """(q, q̇, q̈) at t₁ for C of shape (B, r, k+1)."""
+    @cached_property
+    def _predictor(self) -> tuple[np.ndarray, np.ndarray]:
+        """(J_n⁻¹ Δr, −J_n⁻¹ J_r) at q₀ of eq. (26) (the compiled optimisers compute their own)."""
+        if compiled_resolver.enabled(self.resolver.dim, self.q0):
+            frames, jacs = compiled_resolver.frames_and_jacobian(self.chain, self.q0[None])
+            jac = jacs[0]
+        else:
+            frames = chain_motion(self.chain, self.q0)
+            jac = self.resolver.jacobian(frames)[0]
+        jn_inv = np.linalg.inv(jac[:, self.non])
+        return jn_inv @ self.resolver.task.error(self.r1, frames)[0], -jn_inv @ jac[:, self.red]
+
+    @property
+    def dr(self) -> np.ndarray:
+        """J_n⁻¹ Δr of eq. (26) at q₀."""
+        return self._predictor[0]
+
+    @property
+    def null(self) -> np.ndarray:
+        """−J_n⁻¹ J_r of eq. (26) at q₀."""
+        return self._predictor[1]
+
+    def _motion(self, coefficients: np.ndarray):
+        """(q, q̇, q̈, dynamics) at t₁ for C of shape (B, r, k+1): IK from the predictor of eq. (26), eqs. (19)–(20),
+        Newton–Euler."""
         c = np.asarray(coefficients, dtype=float)
         dqr = c @ self.big_f
         qdr = c @ self.f
         qddr = c @ self.fdot
         guess = self.q0[self.non] + self.dr + dqr @ self.null.T
         n = c.shape[0]
-        return self.resolver.complete(np.full(n, self.t1), np.tile(self.r1, (n, 1)), np.tile(self.v1, (n, 1)),
-                                      np.tile(self.a1, (n, 1)), self.q0[self.red] + dqr, qdr, qddr, guess)
+        q, qd, qdd, _, dynamics = self.resolver.complete_motion(
+            np.full(n, self.t1), np.tile(self.r1, (n, 1)), np.tile(self.v1, (n, 1)), np.tile(self.a1, (n, 1)),
+            self.q0[self.red] + dqr, qdr, qddr, guess)
+        return q, qd, qdd, dynamics
+
+    def end_states(self, coefficients: np.ndarray):
+        """(q, q̇, q̈) at t₁ for C of shape (B, r, k+1)."""
+        return self._motion(coefficients)[:3]
 
     def residuals(self, coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(√Q R, F₀, N₀, q at t₁) for a batch of C; ‖√Q R‖² = B.
@@ -97,12 +126,21 @@ class StepProblem:
             if hits.size:
                 k = hits[:1]
                 return tuple(x[k] for x in self._last[1:])
-        q, qd, qdd = self.end_states(c)
+        q, _, _, dynamics = self._motion(c)
         self.evaluations += q.shape[0]
-        force, moment = base_wrench(self.chain, q, qd, qdd)
+        force, moment = dynamics.base_force, dynamics.base_moment
         out = (np.hstack([force, moment]) * self.sqrt_w, force, moment, q)
         self._last = (c.copy(),) + out
         return out
+
+    def remember(self, coefficients: np.ndarray, outputs: np.ndarray, evaluations: int) -> None:
+        """Take over what a compiled optimiser evaluated (:mod:`.compiled_search`): its ``evaluations`` and its
+        last batch, C (B, r, k+1) with the kernels' rows [F₀, N₀, q, …] (B, 6 + 4m)."""
+        m = self.chain.dof
+        force, moment = outputs[:, :3], outputs[:, 3:6]
+        self.evaluations += int(evaluations)
+        self._last = (np.array(coefficients, dtype=float), outputs[:, :6] * self.sqrt_w, force, moment,
+                      outputs[:, 6:6 + m])
 
 
 class StepCoefficients:
@@ -123,6 +161,15 @@ class StepCoefficients:
     def free(self, coefficients: np.ndarray) -> np.ndarray:
         """The free part of a C (r, k+1), as a start for the optimiser."""
         return (coefficients if self.fixed_rate is None else coefficients[:, 1:]).ravel()
+
+
+@lru_cache(maxsize=64)
+def _shape_at(tau: float, degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(F, f, ḟ) at one τ (read-only): every step of a plan but the last has the same length."""
+    out = tuple(x[0] for x in shape_functions(tau, degree))
+    for x in out:
+        x.flags.writeable = False
+    return out
 
 
 def _reexpand(coefficients: np.ndarray, shift: float) -> np.ndarray:
@@ -205,6 +252,13 @@ def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options
     within ``bounds`` if given (Hooke–Jeeves: B at the point projected onto them)."""
     if x0.size == 0:
         return x0
+    if compiled_search.enabled(step.resolver.dim):
+        if solver == "newton":
+            x = compiled_search.newton(step, build, x0, bounds=bounds)
+        else:
+            x = compiled_search.hooke_jeeves(step, build, x0, options, bounds)
+        if x is not None:
+            return x
     if solver == "newton":
         return newton(step, build, x0, bounds=bounds)
 
@@ -221,18 +275,18 @@ def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options
 
 def _sample(problem: PlanningProblem, path: StraightLinePath | PosePath, resolver: Resolver, segments: list[Segment],
             knot_t: np.ndarray, knot_q: np.ndarray):
-    """(t, q, q̇, q̈) on the output grid from the redundant segments and the step-end knots."""
+    """(t, q, q̇, q̈, the frames of q, the dynamics, the targets r(t)) on the output grid from the redundant
+    segments and the step-end knots."""
     t = problem.sample_times()
     qr, qdr, qddr = sample_segments(segments, t)
     r, v, a = path.evaluate(t)
     non = list(resolver.split.nonredundant)
     guess = np.column_stack([np.interp(t, knot_t, knot_q[:, j]) for j in non])
-    q, qd, qdd = resolver.complete(t, r, v, a, qr, qdr, qddr, guess)
+    q, qd, qdd, frames, dynamics = resolver.complete_motion(t, r, v, a, qr, qdr, qddr, guess)
     if np.max(np.abs(q[:, non] - guess)) > 0.1:  # Newton left the branch of the knots: continue from q₀
         q = resolver.track(t, r, qr, problem.start_positions)
-        qd = resolver.velocities(q, v, qdr)
-        qdd = resolver.accelerations(q, qd, a, qddr)
-    return t, q, qd, qdd
+        qd, qdd, frames, dynamics = resolver.motion(q, v, a, qdr, qddr)
+    return t, q, qd, qdd, frames, dynamics, r
 
 
 def acceleration_steps(problem: PlanningProblem, path: StraightLinePath, resolver: Resolver,
@@ -240,24 +294,27 @@ def acceleration_steps(problem: PlanningProblem, path: StraightLinePath, resolve
     """The q̈ steps at the boundaries between velocity-continuous segments (``local``).
 
     q̇_r is continuous there but q̈_r = C ḟ is not; q̈_n follows by eq. (20) on
-    either side, and so does the base wrench.
+    either side, and so does the base wrench. Every boundary at once: both sides of each in one batch.
     """
-    chain = problem.chain
-    out = []
-    for j in range(1, len(segments)):
-        t_b = segments[j].start
-        q = np.asarray(knot_q[j], dtype=float)[None]
-        _, v, a = path.evaluate(t_b)
-        _, qdr, before_r = segments[j - 1].end_state()
-        after_r = segments[j].evaluate(t_b)[2][0]
-        qd = resolver.velocities(q, v, qdr[None])
-        sides = resolver.accelerations(np.vstack([q, q]), np.vstack([qd, qd]), np.vstack([a, a]),
-                                       np.vstack([before_r, after_r]))
-        if np.max(np.abs(sides[1] - sides[0])) <= 1e-12 * max(1.0, float(np.max(np.abs(sides)))):
-            continue
-        force, moment = base_wrench(chain, np.vstack([q, q]), np.vstack([qd, qd]), sides)
-        out.append(AccelerationStep(float(t_b), sides[0], sides[1], force[0], force[1], moment[0], moment[1]))
-    return tuple(out)
+    count = len(segments) - 1
+    if count < 1:
+        return ()
+    t_b = np.array([seg.start for seg in segments[1:]])
+    q = np.asarray(knot_q[1:len(segments)], dtype=float).reshape(count, -1)
+    _, v, a = path.evaluate(t_b)
+    ends = [seg.end_state() for seg in segments[:-1]]
+    qdr = np.array([end[1] for end in ends])
+    before_r = np.array([end[2] for end in ends])
+    after_r = np.array([seg.start_rates()[1] for seg in segments[1:]])
+    twice = np.concatenate
+    _, qdd, _, dynamics = resolver.motion(twice([q, q]), twice([v, v]), twice([a, a]), twice([qdr, qdr]),
+                                          twice([before_r, after_r]))
+    before, after = qdd[:count], qdd[count:]
+    scale = np.maximum(1.0, np.maximum(np.max(np.abs(before), axis=1), np.max(np.abs(after), axis=1)))
+    steps = np.max(np.abs(after - before), axis=1) > 1e-12 * scale
+    force, moment = dynamics.base_force, dynamics.base_moment
+    return tuple(AccelerationStep(float(t_b[j]), before[j], after[j], force[j], force[count + j], moment[j],
+                                  moment[count + j]) for j in np.flatnonzero(steps))
 
 
 def step_boundaries(problem: PlanningProblem, continuous: bool) -> tuple[np.ndarray, float]:
@@ -328,17 +385,19 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
     qdr_prev = np.zeros(r_count)
     coeffs = np.zeros((r_count, degree + 1))
     out = _Steps([], [0.0], [q.copy()])
-    for t0, t1 in zip(boundaries[:-1], boundaries[1:]):
+    ends = path.evaluate(boundaries[1:])  # the path at every step end, in one batch
+    for j, (t0, t1) in enumerate(zip(boundaries[:-1], boundaries[1:])):
+        end = tuple(x[j] for x in ends)
         if continuous and t0 >= brake_start - 1e-12:
             c = _braking_coefficients(qdr_prev, t1 - t0)
-            step = StepProblem(problem, path, resolver, weights, t0, t1, q, 3)
+            step = StepProblem(problem, path, resolver, weights, t0, t1, q, 3, end)
             q1 = step.end_states(c[None])[0][0]
             out.segments.append(Segment(t0, t1, q[red].copy(), c))
             out.knot_t.append(t1)
             out.knot_q.append(q1)
             q = q1
             continue
-        step = StepProblem(problem, path, resolver, weights, t0, t1, q, degree)
+        step = StepProblem(problem, path, resolver, weights, t0, t1, q, degree, end)
         if continuous:
             build = StepCoefficients(r_count, degree, qdr_prev)
             free0 = build.free(coeffs)
@@ -350,6 +409,8 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
             bounds = acceleration_bounds(q[red], qdr_prev, t1 - t0, brake_start - t1,
                                          problem.duration - brake_start, *limits)
         x = minimise_step(step, build, free0, solver, settings.hooke_jeeves, bounds)
+        if bounds is not None:  # Newton's x + (clip(x + dx) − x) can round one ulp past a bound it stopped on
+            x = np.clip(x, *bounds)
         c = build(np.asarray(x)[None])[0]
         _, force, moment, q_end = step.residuals(c[None])
         q1 = q_end[0]
@@ -368,20 +429,26 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
 
 def _report_jumps(problem: PlanningProblem, path, resolver: Resolver, steps: _Steps, boundaries: np.ndarray,
                   end_velocity: np.ndarray) -> list[Jump]:
-    """``report``'s velocity jumps: at each step start (the start included) and the stop at T."""
+    """``report``'s velocity jumps: at each step start (the start included) and the stop at T, every boundary
+    in one batch."""
     segments, knot_q = steps.segments, steps.knot_q
     r_count = len(resolver.split.redundant)
     jumps = []
-    v_at = path.evaluate(boundaries[:-1])[1]
-    for j, seg in enumerate(segments):
-        t_j = seg.start
-        q_j = np.array(knot_q[j])
-        before_r = np.zeros(r_count) if j == 0 else segments[j - 1].end_state()[1]
-        after_r = seg.evaluate(t_j)[1][0]
-        before = resolver.velocities(q_j[None], v_at[j][None], before_r[None])[0]
-        after = resolver.velocities(q_j[None], v_at[j][None], after_r[None])[0]
-        if np.max(np.abs(after - before)) > 1e-12:
-            jumps.append(jump_at(problem, t_j, q_j, before, after))
+    if segments:
+        count = len(segments)
+        t_j = np.array([seg.start for seg in segments])
+        q_j = np.asarray(knot_q[:count], dtype=float).reshape(count, -1)
+        v_at = path.evaluate(boundaries[:-1])[1][:count]
+        before_r = np.array([np.zeros(r_count)] + [seg.end_state()[1] for seg in segments[:-1]])
+        after_r = np.array([seg.start_rates()[0] for seg in segments])
+        before = resolver.velocities(q_j, v_at, before_r)
+        after = resolver.velocities(q_j, v_at, after_r)
+        jumped = np.flatnonzero(np.max(np.abs(after - before), axis=1) > 1e-12)
+        if jumped.size:
+            p0, l0 = momentum(problem.chain, q_j[jumped], before[jumped])
+            p1, l1 = momentum(problem.chain, q_j[jumped], after[jumped])
+            jumps = [Jump(float(t_j[j]), before[j].copy(), after[j].copy(), -(p1[i] - p0[i]), -(l1[i] - l0[i]))
+                     for i, j in enumerate(jumped)]
     if segments and np.max(np.abs(segments[-1].end_state()[1])) > 0.0:
         jumps.append(jump_at(problem, problem.duration, np.array(knot_q[-1]), end_velocity,
                              np.zeros_like(end_velocity)))
@@ -405,7 +472,8 @@ def plan_stepwise(problem: PlanningProblem, objective: Objective, method: str) -
     continuous = method == "local"
     boundaries, brake_start = step_boundaries(problem, continuous)
     steps = _optimise_steps(problem, path, resolver, objective.weights, method, boundaries, brake_start)
-    t, qs, qd, qdd = _sample(problem, path, resolver, steps.segments, np.array(steps.knot_t), np.array(steps.knot_q))
+    t, qs, qd, qdd, frames, dynamics, targets = _sample(problem, path, resolver, steps.segments,
+                                                         np.array(steps.knot_t), np.array(steps.knot_q))
     jumps, notes = [], []
     steps_q = acceleration_steps(problem, path, resolver, steps.segments, steps.knot_q)
     if not continuous:
@@ -422,7 +490,7 @@ def plan_stepwise(problem: PlanningProblem, objective: Objective, method: str) -
             notes.append(_acceleration_step_note(steps_q))
     return assemble(problem, method, objective, JointMotion(t, qs, qd, qdd), started, evaluations=steps.evaluations,
                     jumps=tuple(jumps), steps=steps.record(), executable=continuous, notes=tuple(notes),
-                    acceleration_steps=steps_q)
+                    acceleration_steps=steps_q, frames=frames, dynamics=dynamics, targets=targets)
 
 
 def plan_report(problem: PlanningProblem, objective: Objective) -> Plan:
