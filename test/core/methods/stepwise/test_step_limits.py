@@ -58,3 +58,18 @@ def test_no_limits_leave_the_coefficient_free_and_a_lost_cause_gets_one_value():
     lo, hi = acceleration_bounds(np.array([1.0]), np.array([1.0]), DT, 1.0, BRAKE, np.array([-1.0]),
                                  np.array([1.0]), np.array([1.0]), np.array([1.0]))
     assert lo == hi and np.isfinite(lo)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_a_lost_cause_keeps_the_acceleration_limit(seed):
+    """Where the derived bounds conflict (no c₁ undoes what the joint is doing), the one value returned is
+    within ±a: the joint's own limit holds even then (the middle of the conflicting bounds can lie past it)."""
+    rng = np.random.default_rng(seed)
+    acceleration = rng.uniform(0.01, 1.0, 3)
+    velocity = rng.uniform(0.1, 1.0, 3)
+    qd0 = rng.choice([-1.0, 1.0], 3) * velocity * 3.0  # so fast that one step at a cannot bring it under the limit
+    q0 = np.sign(qd0) * rng.uniform(0.9, 1.0, 3)
+    lo, hi = acceleration_bounds(q0, qd0, DT, rng.uniform(0.0, 0.2), BRAKE, np.full(3, -1.0), np.full(3, 1.0),
+                                 velocity, acceleration)
+    assert np.all(lo == hi)
+    assert np.all(np.abs(lo) <= acceleration)
