@@ -4,12 +4,14 @@ from helpers.paths import CONFIG, TEST_ARM_URDF
 
 NASA = (CONFIG / "nasa_4dof.urdf").read_text()
 SPACE_ARM = (CONFIG / "space_arm_7dof.urdf").read_text()
+STATION_ARM = (CONFIG / "station_arm_7dof.urdf").read_text()
 TEST_ARM = TEST_ARM_URDF.read_text()
 
 # name: (URDF text, root, tip, base frame, tool offset in the tip frame)
 CASES = {
     "nasa_4dof": (NASA, "base_link", "end_effector", "base_link", (0.0, 0.0, 0.0)),
     "space_arm_7dof": (SPACE_ARM, "base_link", "end_effector", "base_link", (0.0, 0.0, 0.15)),
+    "station_arm_7dof": (STATION_ARM, "base_link", "end_effector", "base_link", (0.0, 0.0, 0.675)),
     "test_arm": (TEST_ARM, "base_link", "tool0", "base_link", (0.03, -0.02, 0.08)),
     # the chain starts at the URDF's root: the fixed world_to_base joint is folded into j1's placement
     "test_arm_from_world": (TEST_ARM, "world", "tool0", "world", (0.0, 0.0, 0.05)),

@@ -6,7 +6,7 @@ What these tests prove:
   positional Jacobian, base reaction (F₀, N₀) and joint efforts equal those of
   ``pinocchio.buildModelFromXML`` of the same text, to 1e-9 relative, on
   random states, with and without gravity: for the shipped URDFs
-  (config/nasa_4dof.urdf, config/space_arm_7dof.urdf) and for test/data/
+  (config/nasa_4dof.urdf, config/space_arm_7dof.urdf, config/station_arm_7dof.urdf) and for test/data/
   test_arm.urdf, which has fixed joints to merge, a prismatic joint, rotated
   joint origins, tilted axes, URDF's default axis, full inertia tensors with
   rotated inertial frames, a continuous joint, a massless link, and branches:
@@ -101,9 +101,10 @@ def test_what_hangs_off_the_chain_is_counted_and_the_base_is_not():
     np.testing.assert_allclose(inner.masses, [0.0, 2.5 + 0.5 + 0.3 + 1.2 + 0.4 + 0.2 + 0.2], rtol=0, atol=1e-12)
 
 
-def test_momentum_rates_are_the_base_reaction_on_the_space_arm():
-    """F₀ = −dP/dt, N₀ = −dL₀/dt (zero g) for the shipped 7-joint arm: a physics check besides Pinocchio."""
-    chain = our_chain("space_arm_7dof")
+@pytest.mark.parametrize("name", ["space_arm_7dof", "station_arm_7dof"])
+def test_momentum_rates_are_the_base_reaction_on_the_shipped_arms(name):
+    """F₀ = −dP/dt, N₀ = −dL₀/dt (zero g) for the shipped 7-joint arms: a physics check besides Pinocchio."""
+    chain = our_chain(name)
     rng = np.random.default_rng(9003)
     h = 1e-5
     for q, qd, qdd in zip(*random_states(chain, 5, rng)):
