@@ -17,8 +17,13 @@ the finished plan passes :func:`~base_reaction_planner.core.checks.check_plan`.
 
 from __future__ import annotations
 
+import dataclasses
+import threading
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, replace
+
+import numpy as np
 
 from base_reaction_planner.core.checks import check_plan, validate
 from base_reaction_planner.core.cost import (
@@ -116,12 +121,15 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = REQ
 
 
 def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
-    """Plans for several cost cases of one method, each summary carrying ∫B dt of all three cases."""
+    """Plans for several cost cases of one method, each summary carrying ∫B dt of all three cases.
+
+    The force and moment plans that fix the combined case's weights (eq. 39) are kept for the last few
+    requests (:data:`WEIGHT_PLANS_KEPT`): the same request again reuses them.
+    """
     chosen = find_method(method)
     for case in cases:
         _check_cost(case)
-    force = plan(problem, method, "force")
-    moment = force.with_cost("moment", MOMENT) if cost_free(problem, method) else plan(problem, method, "moment")
+    force, moment, reused = _weight_plans(problem, method)
     combined = combined_from(force, moment)
     out = {"force": force.with_combined_integral(combined), "moment": moment.with_combined_integral(combined)}
     if "combined" in cases:
@@ -129,9 +137,58 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
             out["combined"] = out["force"].with_cost("combined", combined)
         else:
             plan_c = check_plan(_run(problem, chosen, Objective("combined", combined, combined)))
-            spent = plan_c.summary.planning_time + force.summary.planning_time + moment.summary.planning_time
-            out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent))
+            spent = plan_c.summary.planning_time
+            notes = plan_c.notes
+            if reused:
+                notes += ("w1, w2 (eq. 39) from the force and moment plans of the same request planned before",)
+            else:
+                spent += force.summary.planning_time + moment.summary.planning_time
+            out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent), notes=notes)
     return {case: out[case] for case in cases}
+
+
+WEIGHT_PLANS_KEPT = 8
+"""How many requests' force and moment plans :func:`plan_cases` keeps (least recently used dropped)."""
+
+_weight_plans_kept: OrderedDict = OrderedDict()
+_weight_plans_lock = threading.Lock()
+
+
+def _weight_plans(problem: PlanningProblem, method: str) -> tuple[Plan, Plan, bool]:
+    """(force plan, moment plan, whether they were kept from an earlier identical request)."""
+    try:
+        key = (method, request_key(problem))
+    except TypeError:  # a part of the problem that has no value key (e.g. a timing law of an unknown type)
+        key = None
+    if key is not None:
+        with _weight_plans_lock:
+            kept = _weight_plans_kept.get(key)
+            if kept is not None:
+                _weight_plans_kept.move_to_end(key)
+                return kept[0], kept[1], True
+    force = plan(problem, method, "force")
+    moment = force.with_cost("moment", MOMENT) if cost_free(problem, method) else plan(problem, method, "moment")
+    if key is not None:
+        with _weight_plans_lock:
+            _weight_plans_kept[key] = (force, moment)
+            while len(_weight_plans_kept) > WEIGHT_PLANS_KEPT:
+                _weight_plans_kept.popitem(last=False)
+    return force, moment, False
+
+
+def request_key(value) -> tuple:
+    """A hashable key made of a request's values (a :class:`PlanningProblem` and everything in it: arrays by
+    dtype, shape and bytes, dataclasses field by field); ``TypeError`` for a part it cannot key."""
+    if isinstance(value, np.ndarray):
+        return ("array", value.dtype.str, value.shape, value.tobytes())
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return (type(value).__qualname__,) + tuple(request_key(getattr(value, f.name))
+                                                   for f in dataclasses.fields(value))
+    if isinstance(value, (tuple, list)):
+        return (type(value).__name__,) + tuple(request_key(v) for v in value)
+    if value is None or isinstance(value, (bool, int, float, str, np.generic)):
+        return (type(value).__name__, value)
+    raise TypeError(f"no value key for {type(value).__name__}")
 
 
 def plan_with_baseline(problem: PlanningProblem, method: str = DEFAULT_METHOD,
