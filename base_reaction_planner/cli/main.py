@@ -23,6 +23,7 @@ planning fails or on an unexpected error. Errors are one line on stderr,
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import re
 import sys
@@ -300,10 +301,28 @@ def _runs(args, methods, timings, quiet: bool) -> list[tuple[str, str]]:
     return runs
 
 
-def _plan_runs(problem, runs, costs, out_dir: Path, progress):
-    """Plan every run and write its CSV and JSON: (plans by label and case, failures, files written)."""
+def _timed(problem, timing):
     from dataclasses import replace  # noqa: PLC0415
 
+    return replace(problem, settings=replace(problem.settings, timing=timing))
+
+
+def method_runs(problem, runs, costs) -> int:
+    """How many method runs (one method, one cost case) planning ``runs`` for ``costs`` takes: a method that
+    ignores the cost plans once; the combined case needs the force and moment plans for its weights."""
+    from base_reaction_planner.core import planner  # noqa: PLC0415
+
+    count = 0
+    for timing, method in runs:
+        if "combined" in costs:
+            count += 1 if planner.cost_free(_timed(problem, timing), method) else 3
+        else:
+            count += len(costs)
+    return count
+
+
+def _plan_runs(problem, runs, costs, out_dir: Path, line):
+    """Plan every run and write its CSV and JSON: (plans by label and case, failures, files written)."""
     from base_reaction_planner.cli.export import write_csv, write_json  # noqa: PLC0415
     from base_reaction_planner.core import planner  # noqa: PLC0415
 
@@ -311,8 +330,9 @@ def _plan_runs(problem, runs, costs, out_dir: Path, progress):
     failures, written = [], []
     for timing, method in runs:
         label = method if timing == "cycloid" else f"{method}/{timing}"
-        progress(f"planning {label} ({', '.join(costs)}) ...")
-        timed = replace(problem, settings=replace(problem.settings, timing=timing))
+        if line is not None and timing != "cycloid":
+            line.note(f"{label}: planning under timing {timing}")
+        timed = _timed(problem, timing)
         try:
             if "combined" in costs:
                 plans = planner.plan_cases(timed, method, tuple(costs))
@@ -355,6 +375,8 @@ def _report_failures(failures, any_result: bool) -> None:
 
 def run(argv) -> int:
     """Parse, plan every (method, speed law) run for the chosen costs, write files and figures, print the table."""
+    from base_reaction_planner.cli.progress_line import ProgressLine  # noqa: PLC0415
+    from base_reaction_planner.core import progress  # noqa: PLC0415
     from base_reaction_planner.core.checks import check_reach, limit_usage  # noqa: PLC0415
     from base_reaction_planner.core.cost import COST_CASES  # noqa: PLC0415
     from base_reaction_planner.core.methods.registry import METHODS  # noqa: PLC0415
@@ -369,10 +391,6 @@ def run(argv) -> int:
     configuration = _configuration(args, config_path, params)
     out_dir = _check_out_dir(args.out)
 
-    def progress(text: str) -> None:
-        if not args.quiet and sys.stderr.isatty():
-            print(f"{PROG}: {text}", file=sys.stderr, flush=True)
-
     # Method-independent problems (bad start, goal out of reach, timing) fail here once, not once per method,
     # in the planner's error precedence.
     problem = configuration.problem(timing="cycloid", goal_orientation=args.goal_orientation)
@@ -381,9 +399,14 @@ def run(argv) -> int:
         problem.path()
 
     started = time.perf_counter()
-    results, failures, written = _plan_runs(problem, runs, costs, out_dir, progress)
+    line = None
+    if not args.quiet and sys.stderr.isatty():
+        line = ProgressLine(sys.stderr, method_runs(problem, runs, costs), prefix=f"{PROG}: ")
+    with progress.listening(line) if line is not None else contextlib.nullcontext():
+        results, failures, written = _plan_runs(problem, runs, costs, out_dir, line)
     if results and not args.no_plots:
-        progress("drawing figures ...")
+        if line is not None:
+            line.note("drawing figures ...")
         written += _draw(results, timings, out_dir)
     if results:
         labels = [label for label, plans in results.items() for _ in plans]

@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from base_reaction_planner.core import progress
 from base_reaction_planner.core.checks import check_plan, validate
 from base_reaction_planner.core.cost import (
     COST_CASES,
@@ -81,6 +82,11 @@ def cost_free(problem: PlanningProblem, method: str) -> bool:
 
 
 def _run(problem: PlanningProblem, method: Method, objective: Objective) -> Plan:
+    with progress.run(method.name, objective.cost):
+        return _dispatch(problem, method, objective)
+
+
+def _dispatch(problem: PlanningProblem, method: Method, objective: Objective) -> Plan:
     if problem.is_zero_motion:
         return plan_at_rest(problem, objective, method.name)
     if method.name != "fixed" and not problem.split().redundant:

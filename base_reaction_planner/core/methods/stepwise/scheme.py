@@ -25,6 +25,7 @@ from math import comb
 
 import numpy as np
 
+from base_reaction_planner.core import progress
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.methods.stepwise import compiled_search
@@ -386,7 +387,9 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
     coeffs = np.zeros((r_count, degree + 1))
     out = _Steps([], [0.0], [q.copy()])
     ends = path.evaluate(boundaries[1:])  # the path at every step end, in one batch
+    count = boundaries.size - 1
     for j, (t0, t1) in enumerate(zip(boundaries[:-1], boundaries[1:])):
+        progress.advance(j, count)
         end = tuple(x[j] for x in ends)
         if continuous and t0 >= brake_start - 1e-12:
             c = _braking_coefficients(qdr_prev, t1 - t0)
@@ -424,6 +427,7 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
         out.knot_t.append(t1)
         out.knot_q.append(q1)
         q = q1
+    progress.advance(count, count)
     return out
 
 
