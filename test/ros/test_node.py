@@ -276,9 +276,13 @@ def test_realtime_playback_is_paced_and_a_new_plan_stops_the_old(rig):
         c = planner.call(method='fixed', cost='force', duration=1.0, max_acceleration=10.0,
                          goal=(1.3, -0.3, 0.3))
         assert c.success, c.message
-        nc = len(c.base_wrench)
-        b_forces = {tuple(f) for f in wrench_arrays(b.base_wrench)[1]}
-        c_forces = {tuple(f) for f in wrench_arrays(c.base_wrench)[1]}
+        # The samples are told apart by their force; both plans start and end at rest with q̈ = 0, where the
+        # force is exactly zero in either: those samples are left out.
+        rest = (0.0, 0.0, 0.0)
+        c_moving = np.array([tuple(f) != rest for f in wrench_arrays(c.base_wrench)[1]])
+        nc = int(c_moving.sum())
+        b_forces = {tuple(f) for f in wrench_arrays(b.base_wrench)[1]} - {rest}
+        c_forces = {tuple(f) for f in wrench_arrays(c.base_wrench)[1]} - {rest}
         assert not (b_forces & c_forces)
 
         def c_complete():
@@ -288,14 +292,15 @@ def test_realtime_playback_is_paced_and_a_new_plan_stops_the_old(rig):
 
         msgs = wait_for(c_complete, timeout=10, what='the second playback')
         time.sleep(0.3)
-        msgs = received()[count:]
+        msgs = [(t, m) for t, m in received()[count:] if (m.wrench.force.x, m.wrench.force.y, m.wrench.force.z) != rest]
         kinds = ['b' if (m.wrench.force.x, m.wrench.force.y, m.wrench.force.z) in b_forces else 'c'
                  for _, m in msgs]
         b_stamps = stamps_ns([m for (_, m), k in zip(msgs, kinds) if k == 'b'])
         assert 0 < len(b_stamps) < len(b.base_wrench), 'the first playback was cut short'
         assert kinds.count('c') == nc
         c_stamps = stamps_ns([m for (_, m), k in zip(msgs, kinds) if k == 'c'])
-        np.testing.assert_array_equal(c_stamps - c_stamps[0], times_ns(c.trajectory))
+        c_times = times_ns(c.trajectory)[c_moving]
+        np.testing.assert_array_equal(c_stamps - c_stamps[0], c_times - c_times[0])
         # The old playback stopped when the new plan started: no old sample is stamped after it.
         assert b_stamps.max() <= c_stamps[0], 'a sample of the old plan after the new one started'
         # ... and at about 0.5 s of its 2 s (plus the second plan's planning time).
