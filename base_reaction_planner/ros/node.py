@@ -55,6 +55,7 @@ from base_reaction_planner import parameters
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.model import joint_limits
+from base_reaction_planner.core.warm_up import warm_up
 from base_reaction_planner.ros import conversions as conv
 from base_reaction_planner.ros.parameter_declarations import (
     joint_limit_descriptor,
@@ -120,12 +121,26 @@ class PlannerNode(Node):
             PLAYBACK_PERIOD, self._on_playback_tick, callback_group=self._playback_group, autostart=False)
         self._service = self.create_service(
             PlanPointToPoint, SERVICE_NAME, self._serve, callback_group=self._service_group)
+        self._warm_up_thread = threading.Thread(target=self._warm_up, name='warm_up', daemon=True)
+        self._warm_up_thread.start()
         params = self._configuration.params
         self.get_logger().info(parameters.model_summary(params, self._configuration.chain))
         self.get_logger().info(
             f"ready: service {self.resolve_service_name(SERVICE_NAME)}, topic {self.resolve_topic_name(WRENCH_TOPIC)} "
             f"({params['wrench_publish_mode']}), methods {', '.join(planner.METHODS)}, "
             f"default {params['method']}/{params['cost']}; requests are queued")
+
+    def _warm_up(self) -> None:
+        """Load the compiled kernels (core.warm_up) in the background, so that the first request does not."""
+        try:
+            seconds = warm_up()
+            if seconds:
+                self.get_logger().debug(f'compiled kernels loaded in {seconds:.2f} s')
+        except Exception as exc:  # noqa: BLE001 - never fatal: the first request then loads them itself
+            try:
+                self.get_logger().warning(f'loading the compiled kernels failed: {exc}')
+            except Exception:  # noqa: BLE001 - the node may be gone already
+                pass
 
     # ------------------------------------------------------------ parameters
 
