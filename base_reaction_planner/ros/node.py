@@ -130,6 +130,11 @@ class PlannerNode(Node):
             f"({params['wrench_publish_mode']}), methods {', '.join(planner.METHODS)}, "
             f"default {params['method']}/{params['cost']}; requests are queued")
 
+    def kernels_loaded(self, timeout: float | None = None) -> bool:
+        """Whether the background loading of the compiled kernels has ended (waiting up to ``timeout`` s)."""
+        self._warm_up_thread.join(timeout)
+        return not self._warm_up_thread.is_alive()
+
     def _warm_up(self) -> None:
         """Load the compiled kernels (core.warm_up) in the background, so that the first request does not."""
         try:
@@ -290,13 +295,12 @@ class PlannerNode(Node):
             self._playback = None  # a new plan stops the previous playback
             # taken under the lock: no sample of the old playback is stamped after it
             start_ns = self.get_clock().now().nanoseconds
-            messages = conv.restamp(wrenches, start_ns)
             if mode == 'burst':
-                for msg in messages:
+                for msg in conv.restamp(wrenches, start_ns):
                     self._wrench_publisher.publish(msg)
                 return
             offsets = [conv.nanoseconds_of(w.header.stamp) for w in wrenches]
-            self._playback = _Playback(messages, offsets, start_ns)
+            self._playback = _Playback(list(wrenches), offsets, start_ns)  # each stamped when it is due
             self._playback_timer.reset()
         self._publish_due(from_tick=False)
         executor = self.executor
@@ -310,7 +314,8 @@ class PlannerNode(Node):
             if playback is not None:
                 elapsed = self.get_clock().now().nanoseconds - playback.start_ns
                 while playback.index < len(playback.messages) and playback.offsets_ns[playback.index] <= elapsed:
-                    self._wrench_publisher.publish(playback.messages[playback.index])
+                    self._wrench_publisher.publish(conv.restamp([playback.messages[playback.index]],
+                                                                playback.start_ns)[0])
                     playback.index += 1
                 if playback.index >= len(playback.messages):
                     self._playback = None
