@@ -589,3 +589,9 @@ def test_console_script_serves_and_stops_cleanly_on_sigint(rig, srv):
         if child.poll() is None:
             child.kill()
             child.communicate(timeout=10)
+
+
+def test_the_node_loads_the_compiled_kernels_in_the_background(planner):
+    """Started by the node when it starts (core.warm_up); serving does not wait for it."""
+    assert planner.node.kernels_loaded(timeout=60.0)
+    assert planner.call(method='fixed', cost='force').success
