@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -44,9 +45,9 @@ class AccelerationStep:
     moment_before: np.ndarray  # N₀(t⁻) [N m]
     moment_after: np.ndarray  # N₀(t⁺) [N m]
 
-    @property
+    @cached_property
     def size(self) -> float:
-        """max_i |Δq̈_i| [rad/s² | m/s²]."""
+        """max_i |Δq̈_i| [rad/s² | m/s²] (computed once: the summary and the checks ask for every step's)."""
         return float(np.max(np.abs(self.acceleration_after - self.acceleration_before)))
 
 

@@ -160,6 +160,12 @@ _weight_plans_kept: OrderedDict = OrderedDict()
 _weight_plans_lock = threading.Lock()
 
 
+def forget_weight_plans() -> None:
+    """Drop the kept force and moment plans (a benchmark timing the combined case from scratch)."""
+    with _weight_plans_lock:
+        _weight_plans_kept.clear()
+
+
 def _weight_plans(problem: PlanningProblem, method: str) -> tuple[Plan, Plan, bool]:
     """(force plan, moment plan, whether they were kept from an earlier identical request)."""
     try:

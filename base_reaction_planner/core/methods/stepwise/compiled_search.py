@@ -443,6 +443,30 @@ def _hooke_jeeves_kernel(x0, lo, hi, fixed, degree, initial_step, tolerance, max
     return 0, state[0], state[2]
 
 
+def _bounds_kernel(q0, qd0, dt, time_to_brake, brake_length, lower, upper, velocity, acceleration, lo, hi):
+    """:func:`.step_limits.acceleration_bounds` joint by joint, into lo and hi (see there)."""
+    slope = 0.5 * (dt + brake_length)
+    for j in range(q0.shape[0]):
+        a = abs(acceleration[j])
+        speed = np.minimum(abs(velocity[j]), a * (brake_length / 1.5 + max(time_to_brake, 0.0)))
+        low = np.maximum(-a, (-speed - qd0[j]) / dt)  # NaN as NumPy's
+        high = np.minimum(a, (speed - qd0[j]) / dt)
+        start = q0[j] + 0.5 * qd0[j] * dt
+        if np.isfinite(upper[j]):
+            target = upper[j] - start
+            edge = (2.0 * target / (slope + np.sqrt(slope * slope + 2.0 * abs(target) / a)) - qd0[j]) / dt
+            high = np.minimum(high, edge)
+        if np.isfinite(lower[j]):
+            target = lower[j] - start
+            edge = (2.0 * target / (slope + np.sqrt(slope * slope + 2.0 * abs(target) / a)) - qd0[j]) / dt
+            low = np.maximum(low, edge)
+        if low > high:
+            middle = np.minimum(np.maximum(0.5 * (low + high), -a), a)
+            low = high = middle
+        lo[j] = low
+        hi[j] = high
+
+
 @cache
 def _compiled():
     import numba  # noqa: PLC0415 - optional, and heavy: only when a kernel is used
@@ -452,12 +476,35 @@ def _compiled():
     for name in ("_coefficients", "_evaluate", "_predictor", "_cost", "_lu_solve", "_positive_definite", "_key_hash",
                  "_lookup", "_hj_value", "_explore"):
         names[name] = numba.njit(cache=True)(names[name])
-    return numba.njit(cache=True)(_newton_kernel), numba.njit(cache=True)(_hooke_jeeves_kernel)
+    return (numba.njit(cache=True)(_newton_kernel), numba.njit(cache=True)(_hooke_jeeves_kernel),
+            numba.njit(cache=True)(_bounds_kernel))
+
+
+def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brake: float, brake_length: float,
+                        lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`.step_limits.acceleration_bounds` compiled (one step of ``local`` costs it once)."""
+    lo, hi = np.empty(q0.shape[0]), np.empty(q0.shape[0])
+    f = np.ascontiguousarray
+    _compiled()[2](f(q0, dtype=float), f(qd0, dtype=float), float(dt), float(time_to_brake), float(brake_length),
+                   f(lower, dtype=float), f(upper, dtype=float), f(velocity, dtype=float), f(acceleration, dtype=float),
+                   lo, hi)
+    return lo, hi
 
 
 def enabled(dim: int) -> bool:
     """Whether the compiled optimisers serve this problem: Numba on, the position task (n = 3)."""
     return kernels.enabled(dim)
+
+
+def _model(resolver) -> tuple:
+    """What the kernels need of the resolver and its chain, built once per resolver (one plan)."""
+    model = getattr(resolver, "_search_model", None)
+    if model is None:
+        model = (resolver._red, resolver._non, base.kinematics_data(resolver.chain), base.body_data(resolver.chain),
+                 float(resolver.tolerance), int(resolver.max_iterations), float(resolver.max_condition))
+        object.__setattr__(resolver, "_search_model", model)  # not a field: it follows from the others
+    return model
 
 
 def _data(step_problem, build):
@@ -469,9 +516,7 @@ def _data(step_problem, build):
             f(step_problem.a1, dtype=float), f(step_problem.big_f, dtype=float), f(step_problem.f, dtype=float),
             f(step_problem.fdot, dtype=float), np.empty(resolver._non.size), np.empty((resolver._non.size, build.r)),
             f(step_problem.sqrt_w, dtype=float), f(fixed_rate, dtype=float))
-    model = (resolver._red, resolver._non, base.kinematics_data(step_problem.chain), base.body_data(step_problem.chain),
-             float(resolver.tolerance), int(resolver.max_iterations), float(resolver.max_condition))
-    return step, model
+    return step, _model(resolver)
 
 
 def _bounds(x0: np.ndarray, bounds):

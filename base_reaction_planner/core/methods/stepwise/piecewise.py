@@ -7,7 +7,7 @@ q̇_r = C_j f(τ), q_r = q_r(t_j) + C_j F(τ) with F = ∫f, q̈_r = C_j ḟ(τ)
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -20,6 +20,15 @@ def shape_functions(tau, degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarra
     big_f = tau ** (j + 1) / (j + 1)
     fdot = np.where(j > 0, j * tau ** np.maximum(j - 1, 0), 0.0)
     return big_f, f, fdot
+
+
+@lru_cache(maxsize=64)
+def shape_at(tau: float, degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(F, f, ḟ) at one τ, each (k+1,), read-only and kept: every step of a plan but the last has one length."""
+    out = tuple(x[0] for x in shape_functions(tau, degree))
+    for x in out:
+        x.flags.writeable = False
+    return out
 
 
 @dataclass(frozen=True)
@@ -41,8 +50,9 @@ class Segment:
 
     @cached_property
     def _end_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        qr, qdr, qddr = self.evaluate(self.end)
-        return qr[0], qdr[0], qddr[0]
+        big_f, f, fdot = shape_at(float(self.end - self.start), self.coefficients.shape[1] - 1)
+        c = self.coefficients
+        return self.position + c @ big_f, c @ f, c @ fdot
 
     def start_rates(self) -> tuple[np.ndarray, np.ndarray]:
         """(q̇_r, q̈_r) at the segment's start, τ = 0: c₀ and c₁ (f(0) = [1, 0, …], ḟ(0) = [0, 1, 0, …])."""

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
 from math import comb
 
 import numpy as np
@@ -33,7 +33,7 @@ from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeve
 from base_reaction_planner.core.methods.stepwise.piecewise import (
     Segment,
     sample_segments,
-    shape_functions,
+    shape_at,
 )
 from base_reaction_planner.core.methods.stepwise.step_limits import acceleration_bounds
 from base_reaction_planner.core.model import compiled_resolver
@@ -57,11 +57,13 @@ from base_reaction_planner.core.redundancy import Resolver
 class StepProblem:
     """B(C) at the end of one step, for a batch of candidate coefficient matrices.
 
-    ``end``: the path's (r, v, v̇) at t₁ if already known (the step loop evaluates them for every step at once).
+    ``end``: the path's (r, v, v̇) at t₁ if already known (the step loop evaluates them for every step at once);
+    ``compiled``: whether the compiled optimisers serve it (:mod:`.compiled_search`; None: ask).
     """
 
     def __init__(self, problem: PlanningProblem, path: StraightLinePath | PosePath, resolver: Resolver, weights: CostWeights,
-                 t0: float, t1: float, q0: np.ndarray, degree: int, end: tuple | None = None):
+                 t0: float, t1: float, q0: np.ndarray, degree: int, end: tuple | None = None,
+                 compiled: bool | None = None):
         self.chain = problem.chain
         self.resolver = resolver
         self.t1 = t1
@@ -70,10 +72,11 @@ class StepProblem:
         self.q0 = q0
         r1, v1, a1 = path.evaluate(t1) if end is None else end
         self.r1, self.v1, self.a1 = np.ravel(r1), np.ravel(v1), np.ravel(a1)
-        self.big_f, self.f, self.fdot = _shape_at(float(t1 - t0), int(degree))
+        self.big_f, self.f, self.fdot = shape_at(float(t1 - t0), int(degree))
         self.evaluations = 0
         self._last = None
         self.sqrt_w = np.sqrt([weights.force] * 3 + [weights.moment] * 3)
+        self.compiled = compiled_search.enabled(resolver.dim) if compiled is None else compiled
 
     @cached_property
     def _predictor(self) -> tuple[np.ndarray, np.ndarray]:
@@ -123,10 +126,15 @@ class StepProblem:
         """
         c = np.asarray(coefficients, dtype=float)
         if self._last is not None and c.shape[0] == 1:
-            hits = np.flatnonzero(np.all(self._last[0] == c[0], axis=(1, 2)))
-            if hits.size:
-                k = hits[:1]
-                return tuple(x[k] for x in self._last[1:])
+            last = self._last[0]
+            if last.shape[0] == 1:  # the common case, one remembered C: no search
+                if np.array_equal(last[0], c[0]):
+                    return self._last[1:]
+            else:
+                hits = np.flatnonzero(np.all(last == c[0], axis=(1, 2)))
+                if hits.size:
+                    k = hits[:1]
+                    return tuple(x[k] for x in self._last[1:])
         q, _, _, dynamics = self._motion(c)
         self.evaluations += q.shape[0]
         force, moment = dynamics.base_force, dynamics.base_moment
@@ -162,15 +170,6 @@ class StepCoefficients:
     def free(self, coefficients: np.ndarray) -> np.ndarray:
         """The free part of a C (r, k+1), as a start for the optimiser."""
         return (coefficients if self.fixed_rate is None else coefficients[:, 1:]).ravel()
-
-
-@lru_cache(maxsize=64)
-def _shape_at(tau: float, degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(F, f, ḟ) at one τ (read-only): every step of a plan but the last has the same length."""
-    out = tuple(x[0] for x in shape_functions(tau, degree))
-    for x in out:
-        x.flags.writeable = False
-    return out
 
 
 def _reexpand(coefficients: np.ndarray, shift: float) -> np.ndarray:
@@ -253,7 +252,7 @@ def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options
     within ``bounds`` if given (Hooke–Jeeves: B at the point projected onto them)."""
     if x0.size == 0:
         return x0
-    if compiled_search.enabled(step.resolver.dim):
+    if step.compiled:
         if solver == "newton":
             x = compiled_search.newton(step, build, x0, bounds=bounds)
         else:
@@ -386,21 +385,24 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
     qdr_prev = np.zeros(r_count)
     coeffs = np.zeros((r_count, degree + 1))
     out = _Steps([], [0.0], [q.copy()])
-    ends = path.evaluate(boundaries[1:])  # the path at every step end, in one batch
+    ends = list(zip(*path.evaluate(boundaries[1:])))  # the path at every step end, in one batch
     count = boundaries.size - 1
+    red_index = np.array(red, dtype=np.int64)
+    compiled = compiled_search.enabled(resolver.dim)
+    bounds_of = compiled_search.acceleration_bounds if compiled else acceleration_bounds
     for j, (t0, t1) in enumerate(zip(boundaries[:-1], boundaries[1:])):
         progress.advance(j, count)
-        end = tuple(x[j] for x in ends)
+        end = ends[j]
         if continuous and t0 >= brake_start - 1e-12:
             c = _braking_coefficients(qdr_prev, t1 - t0)
-            step = StepProblem(problem, path, resolver, weights, t0, t1, q, 3, end)
+            step = StepProblem(problem, path, resolver, weights, t0, t1, q, 3, end, compiled)
             q1 = step.end_states(c[None])[0][0]
-            out.segments.append(Segment(t0, t1, q[red].copy(), c))
+            out.segments.append(Segment(t0, t1, q[red_index], c))
             out.knot_t.append(t1)
             out.knot_q.append(q1)
             q = q1
             continue
-        step = StepProblem(problem, path, resolver, weights, t0, t1, q, degree, end)
+        step = StepProblem(problem, path, resolver, weights, t0, t1, q, degree, end, compiled)
         if continuous:
             build = StepCoefficients(r_count, degree, qdr_prev)
             free0 = build.free(coeffs)
@@ -409,21 +411,20 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
             free0 = build.free(_reexpand(coeffs, t0 - out.segments[-1].start) if out.segments else coeffs)
         bounds = None
         if continuous and degree == 1:  # the redundant joints' limits hold on every step and in the braking
-            bounds = acceleration_bounds(q[red], qdr_prev, t1 - t0, brake_start - t1,
-                                         problem.duration - brake_start, *limits)
+            bounds = bounds_of(q[red_index], qdr_prev, t1 - t0, brake_start - t1, problem.duration - brake_start, *limits)
         x = minimise_step(step, build, free0, solver, settings.hooke_jeeves, bounds)
         if bounds is not None:  # Newton's x + (clip(x + dx) − x) can round one ulp past a bound it stopped on
             x = np.clip(x, *bounds)
         c = build(np.asarray(x)[None])[0]
         _, force, moment, q_end = step.residuals(c[None])
         q1 = q_end[0]
-        out.segments.append(Segment(t0, t1, q[red].copy(), c))
+        out.segments.append(Segment(t0, t1, q[red_index], c))
         out.record_t.append(t1)
         out.record_force.append(force[0])
         out.record_moment.append(moment[0])
         out.record_evaluations.append(step.evaluations)
         coeffs = c
-        qdr_prev = out.segments[-1].end_state()[1]
+        qdr_prev = c @ step.f  # q̇_r at the step end (the segment's end state)
         out.knot_t.append(t1)
         out.knot_q.append(q1)
         q = q1

@@ -11,7 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from base_reaction_planner.core.methods.stepwise import compiled_search
 from base_reaction_planner.core.methods.stepwise.step_limits import acceleration_bounds
+from base_reaction_planner.core.model import compiled
 
 DT, BRAKE = 0.1, 0.5
 
@@ -73,3 +75,20 @@ def test_a_lost_cause_keeps_the_acceleration_limit(seed):
                                  velocity, acceleration)
     assert np.all(lo == hi)
     assert np.all(np.abs(lo) <= acceleration)
+
+
+@pytest.mark.skipif(not compiled.enabled(), reason="Numba is not installed: only the NumPy bounds exist")
+@pytest.mark.parametrize("seed", range(40))
+def test_the_compiled_bounds_are_these(seed):
+    """``local``'s step loop takes them from a compiled twin (stepwise.compiled_search): the same intervals, on
+    random states, lost causes and joints without limits among them."""
+    rng = np.random.default_rng(seed)
+    q0, qd0, lower, upper, velocity, acceleration = _state(rng, r=5)
+    qd0 = qd0 * rng.choice([1.0, 4.0], 5)  # some too fast to save
+    lower, upper = np.where(rng.random(5) < 0.2, -np.inf, lower), np.where(rng.random(5) < 0.2, np.inf, upper)
+    velocity = np.where(rng.random(5) < 0.2, np.inf, velocity)
+    acceleration = np.where(rng.random(5) < 0.2, np.inf, acceleration)
+    args = (q0, qd0, DT, rng.choice([0.0, 0.3, 1.2]), BRAKE, lower, upper, velocity, acceleration)
+    want, got = acceleration_bounds(*args), compiled_search.acceleration_bounds(*args)
+    for w, g in zip(want, got):
+        np.testing.assert_allclose(g, w, rtol=1e-13, atol=1e-13)
