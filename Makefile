@@ -8,7 +8,9 @@
 #   make run     start the planner node with config/nasa_4dof.yaml
 #                (another arm: make run PARAMS=config/space_arm_7dof.yaml URDF=config/space_arm_7dof.urdf)
 #   make demo    tools/demo.py
-#   make bench   benchmarks/run.py, service_call.py, space_arm.py, timing.py, service_load.py
+#   make bench   benchmarks/targets.py (issue 17's speed targets), run.py, service_call.py, space_arm.py,
+#                timing.py, service_load.py
+#   make scaling benchmarks/scaling.py: planning time against duration and joints, into docs-pending/scaling.md
 #   make mutate  mutation testing of core/ (mutmut; slow, not in CI)
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
@@ -55,7 +57,7 @@ STAMP_REQS := $(VENV)/.stamp-requirements
 STAMP_IFACES := $(VENV)/.stamp-interfaces
 STAMP_PKG := $(VENV)/.stamp-package
 
-.PHONY: venv test lint pytest run demo bench mutate lock clean ros-env
+.PHONY: venv test lint pytest run demo bench scaling mutate lock clean ros-env
 
 venv: $(STAMP_PKG)
 
@@ -119,11 +121,15 @@ demo: $(STAMP_PKG)
 	$(VPY) tools/demo.py
 
 bench: $(STAMP_PKG)
+	$(VPY) benchmarks/targets.py
 	$(VPY) benchmarks/run.py
 	$(VPY) benchmarks/service_call.py
 	$(VPY) benchmarks/space_arm.py
 	$(VPY) benchmarks/timing.py
 	$(VPY) benchmarks/service_load.py
+
+scaling: $(STAMP_PKG)
+	$(VPY) benchmarks/scaling.py
 
 # Mutation testing of the core (mutmut, in place with backups; by hand, not in CI: hours for all of core/).
 # MUTATE_PATHS narrows it, e.g. make mutate MUTATE_PATHS=base_reaction_planner/core/planner.py

@@ -11,7 +11,7 @@ Rows, all measured in one run on this machine:
 * the ratio of each to the floor, the base-wrench evaluations (one per
   state), and the cost ∫B dt reached.
 
-Times are the best of ``--repeat`` runs (wall clock, ``time.perf_counter``).
+Times are the best of ``--repeat`` runs and their range (wall clock, ``time.perf_counter``).
 """
 
 from __future__ import annotations
@@ -45,12 +45,19 @@ def problem_for(time_step: float, **settings) -> PlanningProblem:
 
 
 def best_time(func, repeat: int):
-    best, result = np.inf, None
+    """(the best wall time [s], the last result, every run's time [s]) of ``repeat`` calls."""
+    runs, result = [], None
     for _ in range(repeat):
         start = time.perf_counter()
         result = func()
-        best = min(best, time.perf_counter() - start)
-    return best, result
+        runs.append(time.perf_counter() - start)
+    return min(runs), result, runs
+
+
+def spread_ms(runs) -> str:
+    """'min–max' of run times in ms."""
+    low, high = min(runs) * 1e3, max(runs) * 1e3
+    return f"{low:.2f}" if len(runs) == 1 else f"{low:.2f}–{high:.2f}"
 
 
 def floor(repeat: int) -> tuple[float, int]:
@@ -70,7 +77,7 @@ def floor(repeat: int) -> tuple[float, int]:
         qdd = resolver.accelerations(q, qd, a, qddr)
         return inverse_dynamics(problem.chain, q, qd, qdd)
 
-    seconds, _ = best_time(check, max(repeat, 5))
+    seconds, _, _ = best_time(check, max(repeat, 5))
     return seconds, t.size
 
 
@@ -95,10 +102,11 @@ def main() -> None:
     floor_s, samples = floor(args.repeat)
     print(f"machine: {machine()}")
     print(f"report's example, {samples} output samples (0.01 s), times are the best of {args.repeat}\n")
-    header = f"{'method':<8} {'cost':<9} {'dt [s]':>7} {'time [ms]':>10} {'x floor':>8} {'evals':>8} {'evals/step':>10} {'J = int B dt':>14}"
+    header = (f"{'method':<8} {'cost':<9} {'dt [s]':>7} {'time [ms]':>10} {'range [ms]':>17} {'x floor':>8} "
+              f"{'evals':>8} {'evals/step':>10} {'J = int B dt':>14}")
     print(header)
     print("-" * len(header))
-    print(f"{'floor':<8} {'-':<9} {'-':>7} {floor_s * 1e3:10.2f} {1.0:8.1f} {samples:8d} {'-':>10} {'-':>14}")
+    print(f"{'floor':<8} {'-':<9} {'-':>7} {floor_s * 1e3:10.2f} {'-':>17} {1.0:8.1f} {samples:8d} {'-':>10} {'-':>14}")
     rows = [("global", None), ("fixed", None), ("pinv", None)]
     rows += [("local", dt) for dt in STEPS] + [("local/hj", dt) for dt in STEPS[:2]]
     rows += [("report", dt) for dt in (STEPS if args.full else STEPS[:2])]
@@ -111,13 +119,13 @@ def main() -> None:
         weights = combined_from(force, moment)
         for cost in ("force", "moment", "combined"):
             w = weights if cost == "combined" else None
-            seconds, plan = best_time(lambda: planner.plan(problem, method, cost, weights=w),
+            seconds, plan, runs = best_time(lambda: planner.plan(problem, method, cost, weights=w),
                                       1 if method == "report" else args.repeat)
             evals = plan.summary.evaluations
             steps = len(plan.steps.time) if plan.steps is not None and len(plan.steps.time) else 0
             per_step = f"{evals / steps:.1f}" if steps else "-"
             dt_text = f"{dt:g}" if dt else "-"
-            print(f"{label:<8} {cost:<9} {dt_text:>7} {seconds * 1e3:10.2f} {seconds / floor_s:8.1f} {evals:8d} "
+            print(f"{label:<8} {cost:<9} {dt_text:>7} {seconds * 1e3:10.2f} {spread_ms(runs):>17} {seconds / floor_s:8.1f} {evals:8d} "
                   f"{per_step:>10} {plan.summary.cost_integral:14.6g}")
     print("\ncombined: weights from the same method's force and moment plans (eq. 39), not timed;"
           " time excludes them.")

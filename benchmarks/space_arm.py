@@ -2,7 +2,8 @@
 
 Rows, all measured in one run on this machine (times: best of ``--repeat``):
 
-* ``fixed``, ``pinv``, ``local`` and ``global`` for the force and moment cases, and
+* ``fixed``, ``pinv``, ``local`` and ``global`` (best of ``--repeat`` and the range) for the force and moment
+  cases, and
   ``combined`` with the weights of the global force and moment plans;
   ``global combined`` also timed with the plans its weights need;
 * per global row: J = ∫B dt, whether J converged between refinement levels
@@ -35,6 +36,11 @@ from base_reaction_planner.core.problem import PlanningProblem
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from run import best_time, machine  # noqa: E402
+
+
+def spread(runs) -> str:
+    """'min–max' of run times [s]."""
+    return f"{min(runs):.3f}" if len(runs) == 1 else f"{min(runs):.3f}–{max(runs):.3f}"
 
 CONFIG = Path(__file__).resolve().parents[1] / "config"
 
@@ -83,7 +89,7 @@ def main() -> None:
     print(f"machine: {machine()}")
     print(f"7-joint space arm, {problem.distance:.3g} m in {problem.duration:g} s, redundant "
           f"{', '.join(problem.redundant_joints)}; times are the best of {args.repeat}\n")
-    header = (f"{'method':<7} {'cost':<9} {'time [s]':>9} {'J = int B dt':>14} {'peak F [N]':>10} "
+    header = (f"{'method':<7} {'cost':<9} {'time [s]':>9} {'range [s]':>13} {'J = int B dt':>14} {'peak F [N]':>10} "
               f"{'peak N [Nm]':>11} {'conv.':>5} {'intervals':>9}  active limits")
     print(header)
     print("-" * len(header))
@@ -93,14 +99,23 @@ def main() -> None:
             weights = None
             if cost == "combined":
                 weights = combined_from(plans[("global", "force")], plans[("global", "moment")])
-            seconds, plan = best_time(lambda: planner.plan(problem, method, cost, weights=weights), args.repeat)
+            seconds, plan, runs = best_time(lambda: planner.plan(problem, method, cost, weights=weights),
+                                            args.repeat)
             plans[(method, cost)] = plan
             converged, intervals, active = refinement(plan) if method == "global" else ("-", "-", "-")
             s = plan.summary
-            print(f"{method:<7} {cost:<9} {seconds:9.3f} {s.cost_integral:14.8g} {s.peak_force:10.4g} "
+            print(f"{method:<7} {cost:<9} {seconds:9.3f} {spread(runs):>13} {s.cost_integral:14.8g} {s.peak_force:10.4g} "
                   f"{s.peak_moment:11.4g} {converged:>5} {intervals:>9}  {active}")
-    seconds, _ = best_time(lambda: planner.plan(problem, "global", "combined"), args.repeat)
-    print(f"{'global':<7} {'combined':<9} {seconds:9.3f}  (with the force and moment plans its weights need)")
+    def from_scratch():
+        planner.forget_weight_plans()  # kept for a repeated request: time them too
+        return planner.plan(problem, "global", "combined")
+
+    seconds, _, runs = best_time(from_scratch, args.repeat)
+    print(f"{'global':<7} {'combined':<9} {seconds:9.3f} {spread(runs):>13}  (with the force and moment plans its "
+          "weights need)")
+    seconds, _, runs = best_time(lambda: planner.plan(problem, "global", "combined"), args.repeat)
+    print(f"{'global':<7} {'combined':<9} {seconds:9.3f} {spread(runs):>13}  (the same request again: those plans "
+          "kept)")
     print("\ncombined: weights from the global force and moment plans (eq. 39), for every method.\n")
 
     if args.starts < 1:
