@@ -365,14 +365,17 @@ def path_outputs(chain, frames, jac, node: np.ndarray, q: np.ndarray, v: np.ndar
 
     ``frames``/``jac`` (N nodes), ``q`` (N, m), ``v``/``a`` (N, 3): the path's velocity and acceleration.
     """
-    red, non = np.asarray(red, dtype=np.int64), np.asarray(non, dtype=np.int64)
+    # every array C-contiguous: one compiled variant of the kernel for every caller (a strided slice would
+    # make Numba compile, or load, another)
+    c = np.ascontiguousarray
+    red, non = c(red, dtype=np.int64), c(non, dtype=np.int64)
     jn_inv = np.linalg.inv(jac[:, :, non])
-    jr = np.ascontiguousarray(jac[:, :, red])
+    jr = c(jac[:, :, red])
     dtype = np.result_type(frames.rotations, qdr, qddr)
     out = np.empty((node.size, 6 + 4 * chain.dof), dtype=dtype)
-    _compiled()[0]((frames.rotations, frames.origins, frames.axes, frames.joint_points, frames.tool_offset),
-                   (jn_inv, jr, np.asarray(v, dtype=dtype), np.asarray(a, dtype=dtype)),
-                   (np.asarray(node, dtype=np.int64), np.asarray(qdr, dtype=dtype), np.asarray(qddr, dtype=dtype),
-                    np.asarray(q, dtype=dtype)),
-                   (chain.is_revolute, red, non), body_data(chain), out)
+    _compiled()[0](tuple(c(x) for x in (frames.rotations, frames.origins, frames.axes, frames.joint_points,
+                                        frames.tool_offset)),
+                   (c(jn_inv), jr, c(v, dtype=dtype), c(a, dtype=dtype)),
+                   (c(node, dtype=np.int64), c(qdr, dtype=dtype), c(qddr, dtype=dtype), c(q, dtype=dtype)),
+                   (c(chain.is_revolute), red, non), body_data(chain), out)
     return out
