@@ -77,19 +77,20 @@ def _vec(row) -> list[float]:
     return _plain(np.asarray(row, dtype=float))
 
 
+def _rows(values) -> list:
+    """An array as plain Python lists (:func:`_plain`), at once when every value is finite."""
+    values = np.asarray(values, dtype=float)
+    return values.tolist() if np.all(np.isfinite(values)) else _plain(values)
+
+
 def plan_to_dict(plan) -> dict:
     """The plan as a JSON-serialisable dict (shape in the module docstring)."""
     problem = plan.problem
-    t = np.asarray(plan.time, dtype=float)
-    points = [
-        {"t": _plain(t[k]), "positions": _vec(plan.positions[k]), "velocities": _vec(plan.velocities[k]),
-         "accelerations": _vec(plan.accelerations[k])}
-        for k in range(t.size)
-    ]
-    wrench = [
-        {"t": _plain(t[k]), "force": _vec(plan.base_force[k]), "torque": _vec(plan.base_moment[k])}
-        for k in range(t.size)
-    ]
+    t = _rows(plan.time)
+    points = [{"t": tk, "positions": q, "velocities": qd, "accelerations": qdd}
+              for tk, q, qd, qdd in zip(t, _rows(plan.positions), _rows(plan.velocities), _rows(plan.accelerations))]
+    wrench = [{"t": tk, "force": f, "torque": n}
+              for tk, f, n in zip(t, _rows(plan.base_force), _rows(plan.base_moment))]
     jumps = [
         {"t": _plain(j.time), "velocity_before": _vec(j.velocity_before), "velocity_after": _vec(j.velocity_after),
          "impulse_force": _vec(j.impulse_force), "impulse_moment": _vec(j.impulse_moment)}
@@ -119,10 +120,21 @@ def plan_to_dict(plan) -> dict:
 
 
 def write_json(plan, path) -> Path:
-    """Write :func:`plan_to_dict` of ``plan`` to ``path`` (strict JSON, no NaN); returns the path."""
+    """Write :func:`plan_to_dict` of ``plan`` to ``path`` (strict JSON, no NaN); returns the path.
+
+    One key per line, and one element per line of the per-sample lists (points, base_wrench, jumps): json's
+    compiled encoder writes each line (with ``indent`` json encodes in Python, a second per 3,000 samples).
+    """
     path = Path(path)
-    text = json.dumps(plan_to_dict(plan), indent=1, allow_nan=False)
-    path.write_text(text + "\n")
+    dump = json.JSONEncoder(allow_nan=False, separators=(", ", ": ")).encode
+    lines = []
+    for key, value in plan_to_dict(plan).items():
+        if key in ("points", "base_wrench", "jumps") and value:
+            body = ",\n  ".join(dump(item) for item in value)
+            lines.append(f"{dump(key)}: [\n  {body}\n ]")
+        else:
+            lines.append(f"{dump(key)}: {dump(value)}")
+    path.write_text("{\n " + ",\n ".join(lines) + "\n}\n")
     return path
 
 
@@ -171,8 +183,7 @@ def write_csv(plan, path) -> Path:
         *_orientations(plan),
     ])
     with path.open("w", newline="") as stream:
-        writer = csv.writer(stream)
-        writer.writerow(csv_header(plan))
-        for row in table:
-            writer.writerow([repr(float(x)) for x in row])
+        csv.writer(stream).writerow(csv_header(plan))
+        # numbers need no quoting: one join per row (csv.writer's own line ending, \r\n)
+        stream.write("".join(",".join(map(repr, row)) + "\r\n" for row in table.tolist()))
     return path
