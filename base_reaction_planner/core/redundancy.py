@@ -292,8 +292,12 @@ class Resolver:
         red, non = list(self.split.redundant), list(self.split.nonredundant)
         out = np.empty((targets.shape[0], self.chain.dof))
         prev = np.asarray(q_start, dtype=float).copy()
-        frames = chain_frames(self.chain, prev)
-        jac = self.jacobian(frames)[0]
+        if compiled_resolver.enabled(self.dim, prev):
+            frames, jacs = compiled_resolver.frames_and_jacobian(self.chain, prev[None])
+        else:
+            frames = chain_frames(self.chain, prev)
+            jacs = self.jacobian(frames)
+        jac = jacs[0]
         for k in range(targets.shape[0]):
             jn = jac[:, non]
             dqr = qr[k] - prev[red]

@@ -154,16 +154,27 @@ def _squeeze(x: np.ndarray, single: bool) -> np.ndarray:
     return x[0] if single else x
 
 
+def _frames(chain: SerialChain, q) -> ChainFrames:
+    """:func:`chain_frames`, by the compiled kernel (:mod:`.compiled`) for real q when Numba is on: the
+    problem asks for g(q₀) several times per plan, one state at a time."""
+    from base_reaction_planner.core.model import compiled  # noqa: PLC0415 - compiled imports this module
+
+    arr = np.asarray(q)
+    if compiled.enabled() and not np.iscomplexobj(arr) and arr.shape[-1:] == (chain.dof,) and arr.ndim <= 2:
+        return compiled.frames(chain, arr.reshape(-1, chain.dof))
+    return chain_frames(chain, q)
+
+
 def forward_kinematics(chain: SerialChain, q) -> np.ndarray:
     """End-effector position g(q) in the base frame [m], eq. (2)."""
     single = np.ndim(q) == 1
-    return _squeeze(chain_frames(chain, q).ee_position, single)
+    return _squeeze(_frames(chain, q).ee_position, single)
 
 
 def end_effector_pose(chain: SerialChain, q) -> np.ndarray:
     """Homogeneous transform of the tool frame in the base frame, eq. (A.7)."""
     single = np.ndim(q) == 1
-    mo = chain_frames(chain, q)
+    mo = _frames(chain, q)
     out = np.zeros((mo.origins.shape[0], 4, 4))
     out[:, :3, :3] = mo.rotations[:, -1] @ chain.tool_transform[:3, :3]
     out[:, :3, 3] = mo.ee_position
