@@ -116,10 +116,12 @@ def test_summary_agrees_with_the_arrays(any_plan):
 
 
 def test_planning_time_is_the_method_s_wall_time():
+    """The method's own time, without the planner's checks around it: most of the call for a plan of 2,001
+    samples (with 201, fixed takes a few ms, and a pause in the checks outweighs it)."""
     import time
 
     started = time.perf_counter()
-    plan = planner.plan(report_problem(), "fixed", "force")
+    plan = planner.plan(report_problem(sample_period=0.001), "fixed", "force")
     wall = time.perf_counter() - started
     assert 0.3 * wall <= plan.summary.planning_time <= wall
 
