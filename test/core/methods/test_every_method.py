@@ -120,6 +120,7 @@ def test_planning_time_is_the_method_s_wall_time():
     samples (with 201, fixed takes a few ms, and a pause in the checks outweighs it)."""
     import time
 
+    planner.plan(report_problem(), "fixed", "force")  # a process's first plan loads the compiled kernels
     started = time.perf_counter()
     plan = planner.plan(report_problem(sample_period=0.001), "fixed", "force")
     wall = time.perf_counter() - started
