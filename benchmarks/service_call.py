@@ -173,8 +173,10 @@ def bench(label: str, cli_args: list[str], namespace: str, calls: int) -> int:
         print(f"  node start to kernels loaded {warm:.2f} s; first call {first * 1e3:.0f} ms")
         print(f"  {calls} calls, min / median / max: reply {_spread(totals)}, planning_time {_spread(planning)}, "
               f"outside planning {_spread(outside)}")
+        rest_text = f"{rest * 1e3:.1f} ms" if rest > 0 else "none left (within the spread)"
         print(f"  outside planning (median): reading the request {read * 1e3:.1f} ms, fixed baseline "
-              f"{baseline * 1e3:.1f} ms, response {fill * 1e3:.1f} ms, executor and DDS {rest * 1e3:.1f} ms")
+              f"{baseline * 1e3:.1f} ms, response {fill * 1e3:.1f} ms (timed apart, once); the rest, executor "
+              f"and DDS: {rest_text}")
     finally:
         client.destroy()
         for executor, thread in zip((server, client_exec), threads):
