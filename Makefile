@@ -75,7 +75,7 @@ $(STAMP_REQS): requirements.txt requirements-dev.txt constraints.txt | $(VPY)
 # the venv (an ament prefix). The wheels' CMake exports name include dirs of
 # the machine they were built on; tools/fix_wheel_cmake_paths.py points them
 # at this venv's Python and numpy headers first (idempotent).
-$(STAMP_IFACES): $(STAMP_REQS) $(wildcard interfaces/CMakeLists.txt interfaces/package.xml interfaces/srv/* interfaces/msg/*) tools/fix_wheel_cmake_paths.py
+$(STAMP_IFACES): $(STAMP_REQS) $(wildcard interfaces/CMakeLists.txt interfaces/package.xml interfaces/srv/* interfaces/msg/* interfaces/action/*) tools/fix_wheel_cmake_paths.py
 	$(VPY) tools/fix_wheel_cmake_paths.py -q
 	cmake -S interfaces -B $(BUILD)/interfaces \
 	  -DCMAKE_INSTALL_PREFIX=$(abspath $(VENV)) \
@@ -84,7 +84,8 @@ $(STAMP_IFACES): $(STAMP_REQS) $(wildcard interfaces/CMakeLists.txt interfaces/p
 	  -DBUILD_TESTING=OFF --log-level=WARNING
 	$(MAKE) -C $(BUILD)/interfaces --no-print-directory install > $(BUILD)/interfaces/install.log \
 	  || { cat $(BUILD)/interfaces/install.log; exit 1; }
-	$(VPY) -c 'from base_reaction_planner_interfaces.srv import PlanPointToPoint; PlanPointToPoint.Request()'
+	$(VPY) -c 'from base_reaction_planner_interfaces.srv import PlanPointToPoint; PlanPointToPoint.Request(); \
+	  from base_reaction_planner_interfaces.action import PlanPointToPoint as A; A.Goal()'
 	touch $@
 
 $(STAMP_PKG): $(STAMP_IFACES) setup.py setup.cfg package.xml resource/base_reaction_planner $(wildcard config/*.yaml config/*.urdf launch/*.launch.py)

@@ -9,10 +9,14 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(geometry_msgs REQUIRED)
 find_package(trajectory_msgs REQUIRED)
+find_package(action_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/ExecutionResult.msg"
   "srv/PlanPointToPoint.srv"
-  DEPENDENCIES geometry_msgs trajectory_msgs
+  "srv/ExecuteLastPlan.srv"
+  "action/PlanPointToPoint.action"
+  DEPENDENCIES geometry_msgs trajectory_msgs action_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -4,7 +4,7 @@
   <name>base_reaction_planner_interfaces</name>
   <version>0.1.0</version>
   <description>
-    Service definitions for base_reaction_planner: point-to-point joint
+    Service, action and message definitions for base_reaction_planner: point-to-point joint
     trajectories for a redundant manipulator on a spacecraft or station that
     keep the reaction force and moment on its base (held fixed) small.
   </description>
@@ -16,6 +16,8 @@
 
   <depend>geometry_msgs</depend>
   <depend>trajectory_msgs</depend>
+  <!-- the plan_point_to_point action (GoalInfo, GoalStatus) -->
+  <depend>action_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
 

@@ -40,6 +40,7 @@ REQUEST_FIELDS = {
     'task': 'string',
     'goal_orientation': 'geometry_msgs/Quaternion',
     'max_angular_acceleration': 'double',
+    'execute': 'boolean',
 }
 
 RESPONSE_FIELDS = {
@@ -89,8 +90,9 @@ def test_response_fields_and_types(srv):
 
 def test_fields_added_later_come_last(srv):
     # Newer fields were appended at the end of each part, so older clients' field order holds.
-    assert list(srv.Request.get_fields_and_field_types())[-6:] == [
-        'timing', 'max_base_force', 'max_base_moment', 'task', 'goal_orientation', 'max_angular_acceleration']
+    assert list(srv.Request.get_fields_and_field_types())[-7:] == [
+        'timing', 'max_base_force', 'max_base_moment', 'task', 'goal_orientation', 'max_angular_acceleration',
+        'execute']
     assert list(srv.Response.get_fields_and_field_types())[-1] == 'duration'
 
 
@@ -102,6 +104,7 @@ def test_request_defaults_mean_use_the_parameters(srv):
     assert req.cost == req.method == req.timing == ''
     assert req.max_base_force == req.max_base_moment == 0.0
     assert req.task == '' and req.max_angular_acceleration == 0.0
+    assert req.execute is False  # plan only
     # the message's own default is the identity, not zeros: the .srv says so (zeros hold the start orientation)
     o = req.goal_orientation
     assert (o.x, o.y, o.z, o.w) == (0.0, 0.0, 0.0, 1.0)
