@@ -20,6 +20,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 
+from base_reaction_planner.core import progress
 from base_reaction_planner.core.checks import check_plan, validate
 from base_reaction_planner.core.cost import (
     COST_CASES,
@@ -142,6 +143,7 @@ def plan_with_baseline(problem: PlanningProblem, method: str = DEFAULT_METHOD,
     planning_time = time.perf_counter() - started
     if method == "fixed" and problem.settings.timing == "cycloid":
         return PlanResult(main, main, "", planning_time)
+    progress.report(method="fixed", stage="baseline")
     try:
         baseline = plan(cycloid_problem(problem, main.time[-1]), "fixed", cost, weights=main.weights)
     except PlanningError as exc:

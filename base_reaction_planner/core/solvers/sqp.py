@@ -22,7 +22,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from base_reaction_planner.core import cancellation
+from base_reaction_planner.core import cancellation, progress
 from base_reaction_planner.core.solvers.qp import solve_qp
 
 
@@ -166,6 +166,7 @@ def solve_sqp(problem: SmoothProblem, x0: np.ndarray, options: SQPOptions = SQPO
     while iterations < options.max_iterations:
         iterations += 1
         cancellation.check()
+        progress.report(stage="sqp iteration", iteration=iterations, cost=float(f))
         index, rows = jac
         model = _convexified(hess, rows[lam[index] > 0.0])
         diagonal = np.maximum(np.diag(model), 1e-12 * float(np.max(np.diag(model))))

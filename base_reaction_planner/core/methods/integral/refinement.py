@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from base_reaction_planner.core import cancellation
+from base_reaction_planner.core import cancellation, progress
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import JointLimitViolation, PlanningError
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
@@ -266,6 +266,8 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
     regularisation = 0.0
     while True:
         cancellation.check()
+        progress.report(method="global", stage="refinement level", level=len(levels) + 1,
+                        intervals=int(grid_index.size - 1), cost=levels[-1].value if levels else float("nan"))
         nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation)
         red = nlp.sens.red
         if not levels:  # ε from J of the fixed motion (q_r held), the same on every level

@@ -24,7 +24,7 @@ from math import comb
 
 import numpy as np
 
-from base_reaction_planner.core import cancellation
+from base_reaction_planner.core import cancellation, progress
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
@@ -329,8 +329,9 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
     qdr_prev = np.zeros(r_count)
     coeffs = np.zeros((r_count, degree + 1))
     out = _Steps([], [0.0], [q.copy()])
-    for t0, t1 in zip(boundaries[:-1], boundaries[1:]):
+    for number, (t0, t1) in enumerate(zip(boundaries[:-1], boundaries[1:]), start=1):
         cancellation.check()
+        progress.report(method=method, stage="step", step=number, steps=len(boundaries) - 1)
         if continuous and t0 >= brake_start - 1e-12:
             c = _braking_coefficients(qdr_prev, t1 - t0)
             step = StepProblem(problem, path, resolver, weights, t0, t1, q, 3)
