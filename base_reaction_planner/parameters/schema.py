@@ -31,6 +31,8 @@ NODE_NAME = "base_reaction_planner"
 """The node's name, and the key of its section in a params file."""
 PUBLISH_MODES = ("realtime", "burst")
 """How the node plays back a plan's predicted base wrench."""
+CONTROLLER_INTERFACES = ("action", "topic")
+"""How the node hands a trajectory to the arm's controller (``controller.interface``)."""
 KINDS = ("float", "int", "bool", "str", "float[]", "str[]")
 SIZES = {
     "": "",
@@ -197,6 +199,34 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
                   choices=PUBLISH_MODES, scope="node"),
     ParameterSpec("trajectory_efforts", True, "bool", "fill the trajectory's effort fields with the planned joint "
                   "efforts (false for a JointTrajectoryController without an effort interface)", scope="node"),
+    ParameterSpec("controller.name", "", "str", "the arm's trajectory controller (a ros2_control "
+                  "JointTrajectoryController, e.g. canadarm_joint_trajectory_controller; a relative name resolves in "
+                  "the node's namespace); empty: execution off", scope="node"),
+    ParameterSpec("controller.interface", "action", "str", "how a plan is sent: action (control_msgs "
+                  "FollowJointTrajectory on <name>/follow_joint_trajectory, the result reported; the topic when "
+                  "control_msgs cannot be imported) or topic (once on <name>/joint_trajectory, no result)",
+                  choices=CONTROLLER_INTERFACES, scope="node"),
+    ParameterSpec("controller.start_tolerance", 0.01, "float", "a plan is sent only if its start is within this of "
+                  "the latest joint_states, every joint [rad or m]", low=1e-9, high=10.0, scope="node"),
+    ParameterSpec("controller.connect_timeout", 2.0, "float", "how long a send waits for the controller's "
+                  "subscription or action server, and for the goal's acceptance [s]", low=0.0, high=600.0,
+                  scope="node"),
+    ParameterSpec("controller.result_timeout", 5.0, "float", "action: how long past the trajectory's duration "
+                  "(and goal_time_tolerance) a call waits for the controller's result; a later result is only "
+                  "published on ~/execution_result [s]", low=0.0, high=3600.0, scope="node"),
+    ParameterSpec("controller.goal_time_tolerance", 0.0, "float", "action: the goal's goal_time_tolerance [s]; 0: "
+                  "the controller's own", low=0.0, high=3600.0, scope="node"),
+    ParameterSpec("controller.goal_position_tolerance", 0.0, "float", "action: every joint's goal position "
+                  "tolerance [rad or m]; 0: the controller's own", low=0.0, high=10.0, scope="node"),
+    ParameterSpec("controller.goal_velocity_tolerance", 0.0, "float", "action: every joint's goal velocity "
+                  "tolerance [rad/s or m/s]; 0: the controller's own", low=0.0, high=100.0, scope="node"),
+    ParameterSpec("markers.force_scale", 0.02, "float", "~/plan_markers: length of a base-force arrow per newton "
+                  "[m/N]", low=0.0, high=100.0, scope="node"),
+    ParameterSpec("markers.moment_scale", 0.02, "float", "~/plan_markers: length of a base-moment arrow per "
+                  "newton metre [m/(N m)]", low=0.0, high=100.0, scope="node"),
+    ParameterSpec("markers.arrow_count", 20, "int", "~/plan_markers: force and moment arrows along the tool path, "
+                  "at regular intervals of the trajectory's samples (first and last included)", low=2, high=1000,
+                  scope="node"),
 )
 SPECS = {spec.name: spec for spec in PARAMETERS}
 DH_TABLE_PARAMETERS = ("robot.joint_names", "robot.joint_types", "robot.dh_a", "robot.dh_alpha", "robot.dh_d",

@@ -55,6 +55,7 @@ import sys
 import threading
 import time
 import traceback
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 
 import rclpy
@@ -64,21 +65,25 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.logging import get_logger
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
+from visualization_msgs.msg import MarkerArray
 
 from base_reaction_planner import parameters
-from base_reaction_planner.core import cancellation, planner
+from base_reaction_planner.core import cancellation, planner, progress
 from base_reaction_planner.core.errors import PlanningCancelled, PlanningError
 from base_reaction_planner.core.model import compiled, joint_limits
 from base_reaction_planner.ros import conversions as conv
+from base_reaction_planner.ros import execution, markers
 from base_reaction_planner.ros.parameter_declarations import (
     joint_limit_descriptor,
     parameter_descriptor,
     retyped,
 )
-from base_reaction_planner_interfaces.srv import PlanPointToPoint
+from base_reaction_planner.ros.plan_action import PlanActionServer
+from base_reaction_planner_interfaces.msg import ExecutionResult
+from base_reaction_planner_interfaces.srv import ExecuteLastPlan, PlanPointToPoint
 
 SERVICE_NAME = 'plan_point_to_point'
 WRENCH_TOPIC = 'base_wrench'
@@ -96,6 +101,23 @@ SHUTDOWN_DRAIN = 0.1
 :data:`SHUTDOWN_GRACE` more): the answers leave, and requests already received are answered."""
 CANCELLED_PLAN = 'node shutting down: the plan was cancelled'
 CANCELLED_REQUEST = 'node shutting down: the request was not planned'
+EXECUTE_SERVICE = 'execute_last_plan'
+MARKERS_TOPIC = '~/plan_markers'
+EXECUTION_TOPIC = '~/execution_result'
+EXECUTOR_THREADS = 4
+"""Worker threads of the node's MultiThreadedExecutor: a service request and an action goal may each hold one
+for a whole plan (and its execution) while joint_states, the playback, cancel requests and the controller's
+answers are served by the others. rclpy's default is the number of cores (2 here)."""
+
+
+@dataclass(frozen=True)
+class _LastPlan:
+    """The latest successful plan, for ``execute_last_plan``."""
+
+    trajectory: object  # trajectory_msgs/JointTrajectory
+    executable: bool
+    reasons: str  # why not executable ('' if it is)
+
 
 @dataclass
 class _Playback:
@@ -121,6 +143,8 @@ class PlannerNode(Node):
         self._running: set[cancellation.CancellationToken] = set()  # one per request being served
         self._answered = 0  # requests served so far
         self._stopping = False
+        self._planning_lock = threading.Lock()  # one plan (and its execution) at a time: service and action
+        self._last_plan: _LastPlan | None = None
 
         self._candidate: parameters.Configuration | None = None  # checked by the last parameter change
         self._retype_overrides()
@@ -151,12 +175,22 @@ class PlannerNode(Node):
             PLAYBACK_PERIOD, self._on_playback_tick, callback_group=self._playback_group, autostart=False)
         self._service = self.create_service(
             PlanPointToPoint, SERVICE_NAME, self._serve, callback_group=self._service_group)
+        self._markers_publisher = self.create_publisher(
+            MarkerArray, MARKERS_TOPIC,
+            QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self._execution = execution.TrajectoryExecution(
+            self, self.create_publisher(ExecutionResult, EXECUTION_TOPIC,
+                                        QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)))
+        self._execute_service = self.create_service(
+            ExecuteLastPlan, EXECUTE_SERVICE, self._serve_execute_last_plan, callback_group=self._service_group)
+        self._plan_action = PlanActionServer(self, self.handle_request, lambda: self.configuration().params['method'])
         params = self._configuration.params
         self.get_logger().info(parameters.model_summary(params, self._configuration.chain))
         self.get_logger().info(
             f"ready: service {self.resolve_service_name(SERVICE_NAME)}, topic {self.resolve_topic_name(WRENCH_TOPIC)} "
             f"({params['wrench_publish_mode']}), methods {', '.join(planner.METHODS)}, "
             f"default {params['method']}/{params['cost']}; requests are queued")
+        self._log_execution_setup(params)
 
     # ------------------------------------------------------------ parameters
 
@@ -327,21 +361,75 @@ class PlannerNode(Node):
     # ------------------------------------------------------------ service
 
     def _serve(self, request, response):
-        token = cancellation.CancellationToken()
+        return self.handle_request(request, response)[0]
+
+    @contextmanager
+    def _request_scope(self, token: cancellation.CancellationToken | None = None):
+        """A request being served: its token is cancelled by :meth:`stop_serving`, and it counts as answered after."""
+        token = token or cancellation.CancellationToken()
         with self._requests:
             if self._stopping:
                 token.cancel(CANCELLED_REQUEST)
             self._running.add(token)
         try:
-            return self._plan(request, response, token)
+            yield token
         finally:
             with self._requests:
                 self._running.discard(token)
                 self._answered += 1
                 self._requests.notify_all()
 
+    def handle_request(self, request, response, token: cancellation.CancellationToken | None = None,
+                       listener: progress.Listener | None = None):
+        """Plan one PlanPointToPoint request (service or action goal) and, with ``execute``, send the plan;
+        (the response, the ExecutionResult). One at a time; ``listener`` hears the core's progress."""
+        with self._request_scope(token) as token, self._planning_lock:
+            response = self._plan(request, response, token, listener)
+            if not request.execute:
+                return response, ExecutionResult()
+            if response.success:
+                last = self._last_plan
+                result = self._execute(last.trajectory, last.executable, last.reasons, token)
+            else:
+                result = self._execute(None, False, f'the request was not planned: error_code {response.error_code}',
+                                       token)
+            response.message = f'{response.message}. {execution.describe(result)}'
+            return response, result
+
+    def _serve_execute_last_plan(self, _request, response):
+        with self._request_scope() as token, self._planning_lock:
+            last = self._last_plan
+            if last is None:
+                result = execution.outcome(ExecutionResult.NO_PLAN,
+                                           'nothing to execute: no plan has succeeded on this node yet')
+            else:
+                result = self._execute(last.trajectory, last.executable, last.reasons, token)
+        response.execution = result
+        response.success = execution.succeeded(result)
+        response.message = result.message
+        return response
+
+    def _execute(self, trajectory, executable: bool, reasons: str, token) -> ExecutionResult:
+        settings = execution.ControllerSettings.from_params(self.configuration().params)
+        result = self._execution.execute(trajectory, executable, reasons, settings, self.latest_joint_state(), token)
+        if execution.succeeded(result):  # (rclpy: one severity per call site)
+            self.get_logger().info(execution.describe(result))
+        else:
+            self.get_logger().warning(execution.describe(result))
+        return result
+
+    def _log_execution_setup(self, params: dict) -> None:
+        settings = execution.ControllerSettings.from_params(params)
+        if not settings.name:
+            return
+        interface, note = self._execution.interface(settings)
+        self.get_logger().info(f'execution: controller {settings.name!r} over the {interface}'
+                               + (f' ({note})' if note else ''))
+        if note:
+            self.get_logger().warning(note)
+
     def requests_in_progress(self) -> int:
-        """How many requests are being served now (0 or 1: they are served one at a time)."""
+        """How many requests (service calls, action goals) are being served or waiting for the planner now."""
         with self._requests:
             return len(self._running)
 
@@ -363,6 +451,8 @@ class PlannerNode(Node):
             self._stopping = True
             for token in self._running:
                 token.cancel(CANCELLED_PLAN)
+        self._execution.cancel_all()
+        with self._requests:
             if not self._requests.wait_for(lambda: not self._running, timeout):
                 return False
         # rclpy sends the response after the callback returned, and only then frees the callback group
@@ -372,15 +462,17 @@ class PlannerNode(Node):
             time.sleep(0.002)
         return True
 
-    def _plan(self, request, response, token: cancellation.CancellationToken):
+    def _plan(self, request, response, token: cancellation.CancellationToken, listener=None):
         configuration = self.configuration()
         joint_state = self.latest_joint_state()
         try:
             token.check()
-            with cancellation.scope(token):
+            with cancellation.scope(token), progress.listening(listener) if listener else nullcontext():
                 resolved = conv.resolve_request(request, configuration, joint_state)
                 result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost)
             conv.fill_response(response, resolved, result)
+            executable, reasons = conv.executability(result.plan, resolved.problem.start_positions)
+            self._last_plan = _LastPlan(response.trajectory, executable, '; '.join(reasons))
         except PlanningCancelled as exc:
             conv.fill_error(response, exc)
             self.get_logger().info(f'request cancelled: {exc}')
@@ -396,6 +488,9 @@ class PlannerNode(Node):
             return response
         self.get_logger().info(response.message)
         self._publish_wrenches(response.base_wrench, configuration.params['wrench_publish_mode'])
+        self._markers_publisher.publish(markers.plan_markers(
+            result.plan, result.baseline.summary if result.baseline is not None else None,
+            markers.MarkerSettings.from_params(configuration.params)))
         return response
 
     # ------------------------------------------------------------ base_wrench
@@ -514,7 +609,7 @@ def _serve_until(stop: threading.Event) -> int:
             logger.error(f'cannot start: {exc}')
             return 1
         logger = node.get_logger()
-        executor = MultiThreadedExecutor()
+        executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS)
         executor.add_node(node)
         spinner = threading.Thread(target=spin, name='executor', daemon=True)
         spinner.start()

@@ -11,6 +11,7 @@ namespace, which also shows that its service and topics are relative names.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import os
 import threading
@@ -148,7 +149,9 @@ class RosRig:
         # are trivial, and rclpy's MultiThreadedExecutor (7.1.6) re-submits queued tasks in a
         # hot loop under GIL contention, which in one process starves the planner's playback
         # timer for hundreds of ms (the node alone in its own process is not affected).
-        self.server = _Spinner(MultiThreadedExecutor)
+        from base_reaction_planner.ros.node import EXECUTOR_THREADS
+
+        self.server = _Spinner(functools.partial(MultiThreadedExecutor, num_threads=EXECUTOR_THREADS))
         self.client_side = _Spinner(SingleThreadedExecutor)
         self.client_node = Node(f'test_client_{os.getpid()}', context=self.client_side.context)
         self.client_side.executor.add_node(self.client_node)
