@@ -88,7 +88,7 @@ $(STAMP_IFACES): $(STAMP_REQS) $(wildcard interfaces/CMakeLists.txt interfaces/p
 	  from base_reaction_planner_interfaces.action import PlanPointToPoint as A; A.Goal()'
 	touch $@
 
-$(STAMP_PKG): $(STAMP_IFACES) setup.py setup.cfg package.xml resource/base_reaction_planner $(wildcard config/*.yaml config/*.urdf launch/*.launch.py)
+$(STAMP_PKG): $(STAMP_IFACES) setup.py setup.cfg package.xml resource/base_reaction_planner $(wildcard config/*.yaml config/*.urdf config/*.rviz launch/*.launch.py)
 	$(PIP_INSTALL) --no-deps --no-build-isolation -e .
 	@# An editable install leaves out setup.py's data_files (ament index marker,
 	@# package.xml, config/, launch/): copy them into the venv prefix, as colcon would.

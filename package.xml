@@ -19,6 +19,15 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <!-- ~/plan_markers; the plan_point_to_point action -->
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>action_msgs</exec_depend>
+  <!-- controller.interface action: FollowJointTrajectory (without it the node sends on the topic) -->
+  <exec_depend>control_msgs</exec_depend>
+  <!-- the launch file's rviz:=true: RViz and, with a urdf, the robot model -->
+  <exec_depend>rviz2</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>base_reaction_planner_interfaces</exec_depend>

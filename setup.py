@@ -18,7 +18,8 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        (os.path.join('share', package_name, 'config'), sorted(glob('config/*.yaml') + glob('config/*.urdf'))),
+        (os.path.join('share', package_name, 'config'), sorted(glob('config/*.yaml') + glob('config/*.urdf')
+                                                                     + glob('config/*.rviz'))),
         (os.path.join('share', package_name, 'launch'), sorted(glob('launch/*.launch.py'))),
     ],
     install_requires=['setuptools'],

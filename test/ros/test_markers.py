@@ -171,3 +171,30 @@ def test_arrow_samples_spread_evenly_without_repeats():
     assert len(picked) == 20 and picked[0] == 0 and picked[-1] == 200
     gaps = np.diff(picked)
     assert gaps.max() - gaps.min() <= 1  # regular intervals, to the sample
+
+
+def test_the_rviz_config_shows_the_markers_the_wrench_and_the_robot():
+    """config/planner.rviz is YAML whose displays subscribe to the node's topics (as a root-namespace node names
+    them), with the markers' QoS and colours; RViz itself is not installable here."""
+    import yaml
+
+    from base_reaction_planner.ros import markers
+    from base_reaction_planner.ros.node import MARKERS_TOPIC, WRENCH_TOPIC
+    from helpers.paths import ROOT
+
+    config = yaml.safe_load((ROOT / 'config' / 'planner.rviz').read_text())
+    displays = {d['Class']: d for d in config['Visualization Manager']['Displays']}
+    assert set(displays) >= {'rviz_default_plugins/MarkerArray', 'rviz_default_plugins/Wrench',
+                             'rviz_default_plugins/RobotModel', 'rviz_default_plugins/Grid'}
+    marker_display = displays['rviz_default_plugins/MarkerArray']
+    assert marker_display['Topic']['Value'] == f"/{NODE}/{MARKERS_TOPIC.removeprefix('~/')}"
+    assert marker_display['Topic']['Durability Policy'] == 'Transient Local'  # the last plan on connecting
+    assert set(marker_display['Namespaces']) == {markers.TOOL_PATH, markers.STRAIGHT_LINE, markers.BASE_FRAME,
+                                                 markers.BASE_FORCE, markers.BASE_MOMENT, markers.PEAKS}
+    wrench = displays['rviz_default_plugins/Wrench']
+    assert wrench['Topic']['Value'] == f'/{WRENCH_TOPIC}'
+    rgb = [round(255 * c) for c in markers.FORCE_COLOR], [round(255 * c) for c in markers.MOMENT_COLOR]
+    assert [int(v) for v in wrench['Force Color'].split(';')] == rgb[0]
+    assert [int(v) for v in wrench['Torque Color'].split(';')] == rgb[1]
+    assert displays['rviz_default_plugins/RobotModel']['Description Topic']['Value'] == '/robot_description'
+    assert config['Visualization Manager']['Global Options']['Fixed Frame'] == 'base_link'
