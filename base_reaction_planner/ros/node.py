@@ -1,4 +1,4 @@
-"""The ROS 2 node: planning service ``plan_point_to_point`` and the ``base_wrench`` topic.
+"""The ROS 2 node: planning service and action ``plan_point_to_point``, the ``base_wrench`` topic, execution.
 
 A thin adapter around the ROS-free core (:mod:`base_reaction_planner.core`):
 
@@ -7,6 +7,15 @@ A thin adapter around the ROS-free core (:mod:`base_reaction_planner.core`):
   parameters' values; an empty ``start_positions`` takes the latest
   ``joint_states`` message (matched by joint name) if one arrived, else the
   ``start_positions`` parameter;
+* action ``plan_point_to_point`` (base_reaction_planner_interfaces/action/
+  PlanPointToPoint): the service's request as goal, its response (plus
+  ``execution``) as result, feedback while planning, cancel
+  (:mod:`base_reaction_planner.ros.plan_action`);
+* request field ``execute`` and service ``execute_last_plan``: the plan to the
+  arm's controller (``controller.*``; :mod:`base_reaction_planner.ros.execution`),
+  what became of it on ``~/execution_result``;
+* topic ``~/plan_markers`` (visualization_msgs/MarkerArray, transient local): the
+  last plan for RViz (:mod:`base_reaction_planner.ros.markers`);
 * subscription ``joint_states`` (sensor_msgs/JointState, sensor-data QoS, so
   reliable and best-effort publishers both match);
 * topic ``base_wrench`` (geometry_msgs/WrenchStamped): the predicted base
@@ -29,8 +38,9 @@ A thin adapter around the ROS-free core (:mod:`base_reaction_planner.core`):
   is ``robot_description`` (URDF) if set, else the DH table; it is built when
   the model's parameters change, not per request.
 
-Concurrency: the node runs on a MultiThreadedExecutor. The service has its own
-MutuallyExclusiveCallbackGroup, so requests are **queued** and served one at a
+Concurrency: the node runs on a MultiThreadedExecutor (:data:`EXECUTOR_THREADS`).
+The services have their own MutuallyExclusiveCallbackGroup and share one planner
+with the action's goals, so requests are **queued** and served one at a
 time, in arrival order (planning is numpy-bound and holds the GIL for most of
 its time; parallel service would not be faster). ``joint_states`` and the
 playback timer each have their own group, so the latest joint state is taken
