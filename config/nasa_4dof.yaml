@@ -73,3 +73,16 @@ base_reaction_planner:
     max_base_moment: 0.0                         # limit on |N0| every plan keeps [N m]; 0: none
     wrench_publish_mode: realtime                # realtime | burst
     trajectory_efforts: true                     # false for a JointTrajectoryController without effort interface
+    controller:                                  # executing plans (docs/interface.md#executing-a-plan)
+      name: ''                                   # the JointTrajectoryController; '': execution off
+      interface: action                          # action (FollowJointTrajectory) | topic (<name>/joint_trajectory)
+      start_tolerance: 0.01                      # plan start vs latest joint_states, every joint [rad or m]
+      connect_timeout: 2.0                       # wait for the controller's topic / action server [s]
+      result_timeout: 5.0                        # action: wait past the trajectory's end for its result [s]
+      goal_time_tolerance: 0.0                   # action: 0 = the controller's own [s]
+      goal_position_tolerance: 0.0               # action: 0 = the controller's own [rad or m]
+      goal_velocity_tolerance: 0.0               # action: 0 = the controller's own [rad/s or m/s]
+    markers:                                     # ~/plan_markers for RViz
+      force_scale: 0.02                          # base-force arrow length per newton [m/N]
+      moment_scale: 0.02                         # base-moment arrow length per newton metre [m/(N m)]
+      arrow_count: 20                            # arrows along the tool path
