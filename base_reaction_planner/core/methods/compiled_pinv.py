@@ -10,8 +10,6 @@ planner's error (or, where the kernel's test was only conservative, continues) a
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from base_reaction_planner.core.model import compiled as base
@@ -89,7 +87,7 @@ def _integrate_kernel(t, r, stage_v, q, first, non, kin, substeps, tolerance, ma
     return n - 1
 
 
-@cache
+@base.compile_once
 def _compiled():
     import numba  # noqa: PLC0415 - optional, and heavy: only when the kernel is used
 

@@ -20,8 +20,10 @@ seconds) happens once per installation.
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import os
+import threading
 import weakref
 from functools import cache
 
@@ -30,6 +32,24 @@ import numpy as np
 from base_reaction_planner.core.model.kinematics import ChainFrames, axis_skews
 
 ENV = "BASE_REACTION_PLANNER_NUMBA"
+_COMPILING = threading.RLock()  # one thread compiles (or loads) the kernels; re-entrant: loaders call each other
+
+
+def compile_once(load):
+    """``load`` (a module's kernel loader, which rebinds its functions to compiled ones) run once per
+    process, also when several threads ask at once (the node's warm-up and its first requests): a second
+    run would compile the already compiled functions again, which Numba refuses."""
+    done: list = []
+
+    @functools.wraps(load)
+    def once():
+        if not done:
+            with _COMPILING:
+                if not done:
+                    done.append(load())
+        return done[0]
+
+    return once
 
 
 def enabled() -> bool:
@@ -279,7 +299,7 @@ def _frames_kernel(q, base_rot, base_org, place_rot, place_org, axis, rev, skew,
                     rot, org, axes, points, tool, jr)
 
 
-@cache
+@compile_once
 def _compiled():
     """The kernels compiled by Numba (imported here, on first use)."""
     import numba  # noqa: PLC0415 - optional, and heavy: only when the kernel is used

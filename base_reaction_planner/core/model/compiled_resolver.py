@@ -17,8 +17,6 @@ methods (:mod:`..methods.compiled_pinv`, :mod:`..methods.stepwise.compiled_searc
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from base_reaction_planner.core.model import compiled as base
@@ -294,7 +292,7 @@ _FUNCTIONS = ("_solve3", "_inverse3", "_jacobian_row", "_residual", "_newton_ste
               "_frames_jacobian_kernel")
 
 
-@cache
+@base.compile_once
 def _compiled():
     """The kernels compiled by Numba (on first use); the row functions become compiled functions too, so the
     other compiled methods can call them."""

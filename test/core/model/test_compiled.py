@@ -9,6 +9,9 @@ global plan is made both ways.
 
 from __future__ import annotations
 
+import threading
+import time
+
 import numpy as np
 import pytest
 
@@ -72,3 +75,23 @@ def test_a_global_plan_is_the_same_both_ways(monkeypatch):
     fast = planner.plan(seven_problem(global_max_intervals=8), "global", "moment")
     assert fast.summary.cost_integral == pytest.approx(reference.summary.cost_integral, rel=1e-9)
     np.testing.assert_allclose(fast.positions, reference.positions, atol=1e-8)
+
+
+def test_a_loader_runs_once_when_threads_ask_at_once():
+    """The node's warm-up thread and its first request may both load the kernels: a second load would
+    compile Numba's compiled functions again (which it refuses)."""
+    runs = []
+
+    @compiled.compile_once
+    def load():
+        runs.append(threading.get_ident())
+        time.sleep(0.05)  # both threads are inside before the first run ends
+        return len(runs)
+
+    answers = []
+    threads = [threading.Thread(target=lambda: answers.append(load())) for _ in range(4)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert len(runs) == 1 and answers == [1, 1, 1, 1]

@@ -14,8 +14,6 @@ up on the step: the NumPy optimiser then plans that step (and raises the planner
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from base_reaction_planner.core.model import compiled as base
@@ -468,7 +466,7 @@ def _bounds_kernel(q0, qd0, dt, time_to_brake, brake_length, lower, upper, veloc
         hi[j] = high
 
 
-@cache
+@base.compile_once
 def _compiled():
     import numba  # noqa: PLC0415 - optional, and heavy: only when a kernel is used
 
