@@ -28,10 +28,14 @@ has a DTD (:mod:`.safe_xml`), a root element that is not ``<robot>``,
 unprocessed xacro, duplicate or missing names, a joint whose parent or child
 is not a link, a link with two parents or a closed loop, more than one root
 link, an unknown joint type, a revolute or prismatic joint without
-``<limit>`` (URDF requires one), a negative mass, an inertia that is not
-positive definite for a body with mass, malformed numbers; and, for the
-chain, an unknown root or tip, a tip not below the root, a floating, planar
-or mimic joint on the path, a base frame not rigidly attached to the root.
+``<limit>`` (URDF requires one), a negative mass, malformed numbers; and, for
+the chain, an unknown root or tip, a tip not below the root, a floating,
+planar or mimic joint on the path, a base frame not rigidly attached to the
+root, and a body that takes a link whose inertia is not positive
+semi-definite. A point mass (a zero or degenerate tensor with mass) is a
+physical body and is accepted, as Pinocchio and KDL accept it; an
+unphysical tensor on a link no chain body takes (a sensor on a mobile base)
+is not an error of that chain.
 """
 
 from __future__ import annotations
@@ -55,10 +59,15 @@ from base_reaction_planner.core.model.transforms import inverse, translation, xy
 MOVABLE_TYPES = {"revolute": REVOLUTE, "continuous": REVOLUTE, "prismatic": PRISMATIC}
 JOINT_TYPES = (*MOVABLE_TYPES, "fixed", "floating", "planar")
 LIMITED_TYPES = ("revolute", "prismatic")  # URDF requires <limit> on these
+PSD_TOLERANCE = 1e-12  # a principal moment below −this × the largest is negative, not rounding
 
 
 class URDFError(ValueError):
     """A URDF that cannot be read, or a chain that cannot be taken from it."""
+
+
+class UnphysicalInertia(URDFError):
+    """A link's inertia that no rigid body has: an error of a chain only if one of its bodies takes that link."""
 
 
 @dataclass(frozen=True)
@@ -89,6 +98,7 @@ class URDFLink:
     name: str
     inertial: Inertial  # in the link frame; massless without <inertial>
     line: int
+    error: str = ""  # why its <inertial> is unusable; refused when a chain body takes this link
 
 
 @dataclass(frozen=True)
@@ -181,14 +191,15 @@ def _inertial(element: Element, where: str) -> Inertial:
                                     for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
     tensor = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
     eigenvalues = np.linalg.eigvalsh(tensor)
-    if mass > 0.0 and not eigenvalues[0] > 0.0:
-        raise URDFError(f"{where}: the inertia (line {tensor_element.line}) of a body of {mass:g} kg is not "
-                        f"positive definite: principal moments {', '.join(f'{v:.6g}' for v in eigenvalues)} kg m^2")
+    if mass > 0.0 and eigenvalues[0] < -PSD_TOLERANCE * max(float(np.max(np.abs(eigenvalues))), 1e-300):
+        raise UnphysicalInertia(f"{where}: the inertia (line {tensor_element.line}) of a body of {mass:g} kg is "
+                                f"not positive semi-definite: principal moments "
+                                f"{', '.join(f'{v:.6g}' for v in eigenvalues)} kg m^2")
     rot = frame[:3, :3]
     try:
         return Inertial(mass, frame[:3, 3], rot @ tensor @ rot.T, owner=where)
     except ValueError as exc:  # e.g. a massless body with an indefinite tensor
-        raise URDFError(str(exc)) from None
+        raise UnphysicalInertia(str(exc)) from None
 
 
 def _limit(element: Element, joint_type: str, where: str) -> URDFLimit | None:
@@ -282,7 +293,10 @@ def parse_urdf(xml: str) -> URDFModel:
         if link_name in links:
             raise URDFError(f"URDF {name!r}: two links named {link_name!r} (lines {links[link_name].line}, "
                             f"{element.line})")
-        links[link_name] = URDFLink(link_name, _inertial(element, f"URDF link {link_name!r}"), element.line)
+        try:
+            links[link_name] = URDFLink(link_name, _inertial(element, f"URDF link {link_name!r}"), element.line)
+        except UnphysicalInertia as exc:  # refused when a chain body takes this link (chain_from_urdf)
+            links[link_name] = URDFLink(link_name, Inertial(owner=f"URDF link {link_name!r}"), element.line, str(exc))
     for element in root.find_all("joint"):
         joint = _joint(element)
         if joint.name in joints:
@@ -386,6 +400,8 @@ def chain_from_urdf(xml: str, root: str = "", tip: str = "", tool_xyz=(0.0, 0.0,
     stack = [(movable[0].child, 0, np.eye(4))]
     while stack:
         link, owner, pose = stack.pop()
+        if model.links[link].error:
+            raise URDFError(model.links[link].error)
         bodies[owner] = bodies[owner] + model.links[link].inertial.expressed_in(pose)
         for joint in model.child_joints[link]:
             if joint.name in index:
