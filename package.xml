@@ -37,6 +37,8 @@
   <test_depend>python3-hypothesis</test_depend>
   <!-- Pinocchio (its Python bindings): the reference rigid-body dynamics and URDF parser -->
   <test_depend>pinocchio</test_depend>
+  <!-- third-party arms (UR10, Baxter, Talos, TIAGo, SO-100 URDFs) the planner is tested on: test/data/corpus -->
+  <test_depend>example-robot-data</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
