@@ -19,7 +19,7 @@ DOCS = ROOT / "docs"
 MARKDOWN = sorted([ROOT / "README.md", ROOT / "CONTRIBUTING.md", ROOT / "CHANGELOG.md", *DOCS.glob("*.md")])
 SRV = (ROOT / "interfaces" / "srv" / "PlanPointToPoint.srv").read_text()
 FAILURE_CODES = ("INVALID_REQUEST", "INVALID_START_STATE", "GOAL_UNREACHABLE", "INFEASIBLE_TIMING", "SINGULAR_PATH",
-                 "JOINT_LIMITS")
+                 "UNRESOLVED_MOTION", "JOINT_LIMITS")
 
 
 def _section(text: str, title: str) -> str:
@@ -164,7 +164,7 @@ def test_the_error_order_is_the_service_definition_s():
 
 
 def test_the_error_order_is_written_out_once():
-    """Only docs/interface.md lists all six failure codes in order; every other page links to it."""
+    """Only docs/interface.md lists all seven failure codes in order; every other page links to it."""
     for path in MARKDOWN:
         if path.name == "interface.md":
             continue

@@ -43,6 +43,13 @@ class SingularPath(PlanningError):
     code = "singular_path"
 
 
+class UnresolvedMotion(PlanningError):
+    """The plan changes faster than its output grid (``sample_period``) resolves where J_n is well conditioned:
+    the method's motion is too fast for the grid, not the path near a singularity."""
+
+    code = "unresolved_motion"
+
+
 class JointLimitViolation(PlanningError):
     """No plan of the method keeps within the joint position, velocity, acceleration and effort limits."""
 

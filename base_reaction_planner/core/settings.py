@@ -45,7 +45,9 @@ class PlannerSettings:
     cycloid_root: str = "upper"  # "upper": the report's c; "lower": the other root
     shape_degree: int = 1  # k in f = [1, t, …, t^k], eq. (25); the report: 1
     ik_tolerance: float = 1e-10  # |r(t) − g(q)| [m] every sample must meet
-    max_condition: float = 1e8  # cond(J_n) above this is a singular path
+    max_condition: float = 1e8  # cond(J_n) above this is a singular path (IK refuses it)
+    near_singular_condition: float = 100.0  # a plan the output grid does not resolve where cond(J_n) exceeds this
+    # is SINGULAR_PATH (the path's fault), else UNRESOLVED_MOTION (the method's motion is too fast for the grid)
     local_brake_time: float = 0.5  # `local`: length of the terminal braking phase [s]
     step_solver: str = "newton"  # `local`'s per-step optimiser: "newton" or "hooke_jeeves"
     report_step_solver: str = "hooke_jeeves"  # `report`'s: Hooke–Jeeves, as the report did, or "newton"
@@ -60,7 +62,7 @@ class PlannerSettings:
     max_base_moment: float = 0.0  # limit on |N₀| [N m]; 0: none
 
     def __post_init__(self) -> None:
-        for name in ("time_step", "sample_period", "ik_tolerance", "max_condition"):
+        for name in ("time_step", "sample_period", "ik_tolerance", "max_condition", "near_singular_condition"):
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0.0:
                 raise InvalidRequest(f"{name} must be a finite number > 0, got {value}")

@@ -167,6 +167,8 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     _setting("shape_degree", "int", "degree k of the shape functions f = [1, t, ..., t^k]", low=0, high=6),
     _setting("ik_tolerance", "float", "end-effector tracking tolerance [m]", low=1e-14, high=1e-3),
     _setting("max_condition", "float", "cond(J_n) above this is a singular path", low=10.0, high=1e16),
+    _setting("near_singular_condition", "float", "a plan its output grid does not resolve is singular_path where "
+             "cond(J_n) exceeds this there, else unresolved_motion (too fast for sample_period)", low=1.0, high=1e16),
     _setting("local_brake_time", "float", "local method: terminal braking phase [s]", low=0.0, high=1e4),
     _setting("step_solver", "str", "local method's per-step optimiser", choices=STEP_SOLVERS),
     _setting("report_step_solver", "str", "report method's per-step optimiser (the report: hooke_jeeves)",

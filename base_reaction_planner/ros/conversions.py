@@ -63,6 +63,7 @@ ERROR_CONSTANTS = {
     'goal_unreachable': 'GOAL_UNREACHABLE',
     'infeasible_timing': 'INFEASIBLE_TIMING',
     'singular_path': 'SINGULAR_PATH',
+    'unresolved_motion': 'UNRESOLVED_MOTION',
     'joint_limits': 'JOINT_LIMITS',
 }
 """``PlanningError.code`` → name of the response constant; anything else is INTERNAL_ERROR."""
