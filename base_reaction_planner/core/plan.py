@@ -9,7 +9,7 @@ import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights, Objective, combined_weights
 from base_reaction_planner.core.model.kinematics import chain_frames
-from base_reaction_planner.core.model.newton_euler import inverse_dynamics, momentum
+from base_reaction_planner.core.model.newton_euler import base_wrench, inverse_dynamics, momentum
 from base_reaction_planner.core.problem import PlanningProblem
 
 
@@ -33,7 +33,9 @@ class AccelerationStep:
     """A step change of joint acceleration at ``time``, velocities continuous: the base wrench steps with it.
 
     A sampled trajectory holds one side only: an output sample at ``time``
-    carries the ``after`` side, for q̈ and for the wrench alike.
+    carries the ``after`` side, for q̈ and for the wrench alike; except the
+    last sample, whose step at T is back to rest after the motion (``after``
+    is zero q̈, the arm held still), which carries the ``before`` side.
     """
 
     time: float  # [s]
@@ -155,6 +157,38 @@ def jump_at(problem: PlanningProblem, t: float, q: np.ndarray, before: np.ndarra
     return Jump(float(t), np.array(before), np.array(after), -(p1 - p0)[0], -(l1 - l0)[0])
 
 
+def rest_steps(problem: PlanningProblem, motion: "JointMotion",
+               declared: tuple[AccelerationStep, ...] = ()) -> tuple[AccelerationStep, ...]:
+    """The acceleration steps at the ends of a motion at rest there: from rest (q̈ = 0 before t = 0) to the first
+    sample's q̈, and from the last sample's q̈ back to rest after T, where those are not zero and not ``declared``.
+
+    A method whose joint accelerations are free at the ends (``global`` by default, ``local``'s first step, an
+    optimised speed law whose s̈ steps from zero) starts and stops the base wrench with such a step.
+    """
+    t, q, qd, qdd = motion.time, motion.positions, motion.velocities, motion.accelerations
+    scale = max(1.0, float(np.max(np.abs(qdd)))) if qdd.size else 1.0
+    out = []
+    for k in (0, t.size - 1):
+        at_rest = float(np.max(np.abs(qd[k]))) <= 1e-12 * max(1.0, float(np.max(np.abs(qd))))
+        if not at_rest or float(np.max(np.abs(qdd[k]))) <= 1e-9 * scale:
+            continue
+        if any(abs(s.time - t[k]) <= 1e-9 for s in declared):
+            continue
+        rest = np.zeros_like(qdd[k])
+        sides = np.vstack([rest, qdd[k]]) if k == 0 else np.vstack([qdd[k], rest])
+        force, moment = base_wrench(problem.chain, np.vstack([q[k], q[k]]), np.vstack([qd[k], qd[k]]), sides)
+        out.append(AccelerationStep(float(t[k]), sides[0], sides[1], force[0], force[1], moment[0], moment[1]))
+    return tuple(out)
+
+
+def rest_step_note(steps: tuple[AccelerationStep, ...]) -> str:
+    """What a plan says about its steps from and back to rest."""
+    parts = [f"{'from rest at t = 0' if s.time == 0.0 else 'back to rest after T'} by up to {s.size:.4g} rad/s^2 "
+             f"(base force by {float(np.linalg.norm(s.force_after - s.force_before)):.4g} N)" for s in steps]
+    return ("the joint accelerations step " + " and ".join(parts) + ", counted in the summary's acceleration "
+            "steps; the last point carries the acceleration before its step (m/s^2 for a prismatic joint)")
+
+
 @dataclass(frozen=True)
 class JointMotion:
     """Joint motion sampled at ``time`` (N,) [s]: q, q̇, q̈ (N, m) [rad | m and their rates]."""
@@ -173,9 +207,14 @@ def assemble(problem: PlanningProblem, method: str, objective: Objective, motion
 
     ``started`` = time.perf_counter() when the method started; ``evaluations``:
     base-wrench evaluations it spent; the rest is what the method knows of its
-    own motion (velocity jumps, its step record, acceleration steps, notes).
+    own motion (velocity jumps, its step record, acceleration steps, notes). The steps from and back to rest at
+    the ends (:func:`rest_steps`) are added here, for every method.
     """
     t, q, qd, qdd = motion.time, motion.positions, motion.velocities, motion.accelerations
+    ends = rest_steps(problem, motion, tuple(acceleration_steps))
+    acceleration_steps = tuple(sorted(tuple(acceleration_steps) + ends, key=lambda s: s.time))
+    if ends:
+        notes = tuple(notes) + (rest_step_note(ends),)
     dyn = inverse_dynamics(problem.chain, q, qd, qdd)
     targets = problem.path().evaluate(t)[0]
     frames = chain_frames(problem.chain, q)

@@ -362,7 +362,30 @@ def test_newton_and_hooke_jeeves_start_from_the_same_first_step(local_hooke_jeev
     np.testing.assert_allclose(a, b, rtol=1e-6)  # the chains of steps stay close
 
 
-@pytest.mark.parametrize("method", ["fixed", "pinv", "global", "report"])
+@pytest.mark.parametrize("method", ["fixed", "pinv", "report"])
 def test_other_methods_declare_no_acceleration_steps(method):
     plan = report_plan(method, "force")
     assert plan.acceleration_steps == () and plan.summary.acceleration_step_count == 0
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_global_declares_its_steps_from_and_back_to_rest(case):
+    """q̈ is free at both ends by default: the arm at rest steps to q̈(0) at t = 0 and from q̈(T) back to rest
+    after T. Both steps are declared, with the wrench on either side, and nothing else is."""
+    plan = report_plan("global", case)
+    first, last = plan.acceleration_steps
+    assert (first.time, last.time) == (0.0, REPORT_DURATION) and plan.summary.acceleration_step_count == 2
+    np.testing.assert_array_equal(first.acceleration_before, 0.0)
+    np.testing.assert_array_equal(first.acceleration_after, plan.accelerations[0])
+    np.testing.assert_array_equal(last.acceleration_before, plan.accelerations[-1])
+    np.testing.assert_array_equal(last.acceleration_after, 0.0)
+    chain = plan.problem.chain
+    for step, k in ((first, 0), (last, -1)):
+        assert step.size == pytest.approx(np.max(np.abs(plan.accelerations[k])), rel=1e-15)
+        for qdd, force, moment in ((step.acceleration_before, step.force_before, step.moment_before),
+                                   (step.acceleration_after, step.force_after, step.moment_after)):
+            dyn = ne.inverse_dynamics(chain, plan.positions[k], plan.velocities[k], qdd)
+            np.testing.assert_allclose(dyn.base_force[0], force, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(dyn.base_moment[0], moment, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(last.force_before, plan.base_force[-1], rtol=0, atol=1e-12)  # the before side at T
+    assert np.linalg.norm(last.force_before) > 1.0 and np.linalg.norm(first.force_after) > 1.0

@@ -31,18 +31,22 @@ def test_local_brakes_with_the_cubic():
 
 
 def test_local_counts_an_acceleration_step_at_every_step_boundary():
+    """... and the one from rest at t = 0, where the first step's q̈_r = C ḟ is not zero."""
     plan = report_plan("local", "force")
     steps = plan.acceleration_steps
-    np.testing.assert_allclose([s.time for s in steps], np.arange(1, 16) * 0.1, atol=1e-12)  # incl. brake start 1.5
+    np.testing.assert_allclose([s.time for s in steps], np.arange(0, 16) * 0.1, atol=1e-12)  # incl. brake start 1.5
+    assert np.all(steps[0].acceleration_before == 0.0)
+    np.testing.assert_array_equal(steps[0].acceleration_after, plan.accelerations[0])
+    assert np.max(np.abs(plan.accelerations[-1])) <= 1e-9  # the cubic brake ends at q̈ = 0: no step at T
     s = plan.summary
-    assert s.acceleration_step_count == 15
+    assert s.acceleration_step_count == 16
     assert s.max_acceleration_step == max(np.max(np.abs(a.acceleration_after - a.acceleration_before)) for a in steps)
     assert s.max_force_step == pytest.approx(max(np.linalg.norm(a.force_after - a.force_before) for a in steps))
     assert s.max_acceleration_step > 0.1 and s.max_force_step > 0.5
     note = [n for n in plan.notes if "accelerations step at 15 step boundaries" in n]
     assert note and f"{s.max_force_step:.4g} N" in note[0]
     chain = plan.problem.chain
-    for step in steps:
+    for step in steps[1:]:  # the step boundaries (the one from rest at t = 0 is checked above)
         k = int(np.argmin(np.abs(plan.time - step.time)))
         assert abs(plan.time[k] - step.time) <= 1e-12
         # the sample carries the after side, for q̈ and the wrench alike
