@@ -18,6 +18,12 @@ wrist roll whose body's centre of mass lies on its axis, for the force) then
 stays still instead of drifting along a flat direction of J. J, the constraints and their first and second
 derivatives are sums over the nodes, assembled through the spline's local
 windows. Infinite limits are none.
+
+Besides the joint limits the program may carry the optimiser's own bounds
+(:mod:`.default_bounds`: accelerations of redundant joints without a limit,
+and jerks, both on control points) and the base-wrench limits
+``max_base_force``, ``max_base_moment`` as |F₀(t_n)|² ≤ F²max, |N₀(t_n)|² ≤
+N²max at every node (appended after the control-point rows).
 """
 
 from __future__ import annotations
@@ -27,9 +33,11 @@ import numpy as np
 from base_reaction_planner.core.cost import CostWeights
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
+from base_reaction_planner.core.methods.integral.default_bounds import OptimiserBounds
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
 from base_reaction_planner.core.solvers.sqp import EvaluationFailure
 
+JERK = 4  # the hull label of a jerk bound (0–3: position, velocity, acceleration, effort)
 SCREEN = 0.25  # node constraints further than this fraction of their limit from it stay out of the subproblems
 INSIDE = 2e-6  # every limit is moved in by this fraction: a solution within the optimiser's tolerance is within it
 
@@ -38,7 +46,8 @@ class IntegralProblem:
     """J and the limit constraints as a :class:`~...solvers.sqp.SmoothProblem` in Θ (basis-major, size·r)."""
 
     def __init__(self, sensitivity: PathSensitivity, basis: SplineBasis, weights: CostWeights,
-                 quadrature: np.ndarray, margins: np.ndarray | None = None, regularisation: float = 0.0):
+                 quadrature: np.ndarray, margins: np.ndarray | None = None, regularisation: float = 0.0,
+                 bounds: OptimiserBounds | None = None, wrench_margins: np.ndarray | None = None):
         self.sens = sensitivity
         self.basis = basis
         chain = sensitivity.chain
@@ -55,10 +64,17 @@ class IntegralProblem:
         upper = np.full(k, np.inf)
         lower = np.full(k, -np.inf)
         upper[6:6 + m], lower[6:6 + m] = chain.upper_limits - margins[0], chain.lower_limits + margins[0]
-        for block, limit in ((1, chain.velocity_limits), (2, chain.acceleration_limits), (3, chain.effort_limits)):
+        accelerations = chain.acceleration_limits if bounds is None else bounds.accelerations
+        for block, limit in ((1, chain.velocity_limits), (2, accelerations), (3, chain.effort_limits)):
             upper[6 + block * m:6 + (block + 1) * m] = limit - margins[block]
             lower[6 + block * m:6 + (block + 1) * m] = -limit + margins[block]
-        self.hull, self.hull_bounds, self.hull_times, self.hull_labels = self._hull_constraints(upper, lower)
+        jerks = np.full(m, np.inf) if bounds is None else bounds.jerks
+        self.hull, self.hull_bounds, self.hull_times, self.hull_labels = self._hull_constraints(upper, lower, jerks)
+        settings = sensitivity.problem.settings
+        wrench_margins = np.zeros(2) if wrench_margins is None else np.asarray(wrench_margins, dtype=float)
+        limits = np.array([settings.max_base_force, settings.max_base_moment]) - wrench_margins
+        self.wrench_limited = np.flatnonzero(np.array([settings.max_base_force, settings.max_base_moment]) > 0.0)
+        self.wrench_limits = limits[self.wrench_limited]  # [N | N m], of |F₀| then |N₀| where limited
         for block in range(3):  # the redundant joints' q, q̇, q̈ are bounded through their control points
             rows = [6 + block * m + j for j in sensitivity.red]
             upper[rows], lower[rows] = np.inf, -np.inf
@@ -70,18 +86,24 @@ class IntegralProblem:
         self.lower_scale = np.maximum(np.abs(lower[self.lower_rows]), 1.0 * (self.lower_rows < 6 + m) + 1e-12)
         self.evaluated: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
-    def _hull_constraints(self, upper: np.ndarray, lower: np.ndarray):
-        """(G, h, times, labels): G Θ ≤ h bounds the control points of the redundant joints' q − q(0), q̇, q̈.
+    def _hull_constraints(self, upper: np.ndarray, lower: np.ndarray, jerks: np.ndarray):
+        """(G, h, times, labels): G Θ ≤ h bounds the control points of the redundant joints' q − q(0), q̇, q̈
+        and, where ``jerks`` is finite, q⃛.
 
-        ``labels`` (K, 3): joint index, quantity (0 position, 1 velocity, 2 acceleration), +1 upper / −1 lower.
+        ``labels`` (K, 3): joint index, quantity (0 position, 1 velocity, 2 acceleration, 4 jerk), +1 upper /
+        −1 lower.
         """
         m, r, size = self.m, self.r, self.basis.size
         rows, bounds, times, labels = [], [], [], []
-        for block in range(3):
+        for block in range(4):
+            if block == 3 and not np.any(np.isfinite(jerks[self.sens.red])):
+                break
             points, when = self.basis.control_points(block)
             for i, joint in enumerate(self.sens.red):
                 offset = self.qr0[i] if block == 0 else 0.0
-                for sign, bound in ((1.0, upper[6 + block * m + joint]), (-1.0, lower[6 + block * m + joint])):
+                sides = (((1.0, jerks[joint]), (-1.0, -jerks[joint])) if block == 3 else
+                         ((1.0, upper[6 + block * m + joint]), (-1.0, lower[6 + block * m + joint])))
+                for sign, bound in sides:
                     if not np.isfinite(bound):
                         continue
                     scale = max(abs(bound), 1.0) if block == 0 else abs(bound)
@@ -90,7 +112,7 @@ class IntegralProblem:
                     rows.append(g.reshape(points.shape[0], size * r))
                     bounds.append(np.full(points.shape[0], sign * (bound - offset) / scale))
                     times.append(when)
-                    labels.append(np.tile([joint, block, sign], (points.shape[0], 1)))
+                    labels.append(np.tile([joint, JERK if block == 3 else block, sign], (points.shape[0], 1)))
         if not rows:
             return np.zeros((0, size * r)), np.zeros(0), np.zeros(0), np.zeros((0, 3), dtype=int)
         return np.vstack(rows), np.concatenate(bounds), np.concatenate(times), np.vstack(labels).astype(int)
@@ -132,9 +154,31 @@ class IntegralProblem:
         y, _ = self.outputs(x)
         return self.cost(y) + self._regularisation(x), self._all_constraints(y, x)
 
+    def _wrench_constraints(self, y: np.ndarray) -> np.ndarray:
+        """c ≤ 0 of the base-wrench limits, |R|²/R²max − 1, node-major ((N, limited) flattened)."""
+        if not self.wrench_limited.size:
+            return np.zeros(0)
+        squares = np.stack([np.sum(y[:, 0:3] ** 2, axis=1), np.sum(y[:, 3:6] ** 2, axis=1)], axis=1)
+        return (INSIDE + squares[:, self.wrench_limited] / self.wrench_limits**2 - 1.0).ravel()
+
     def _all_constraints(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """c ≤ 0: node rows (upper, then lower), then the control-point rows."""
-        return np.concatenate([self._constraints(y), self.hull @ x - self.hull_bounds + INSIDE])
+        """c ≤ 0: node rows (upper, then lower), then the control-point rows, then the base-wrench rows."""
+        return np.concatenate([self._constraints(y), self.hull @ x - self.hull_bounds + INSIDE,
+                               self._wrench_constraints(y)])
+
+    @property
+    def node_rows(self) -> int:
+        """How many node constraints (upper and lower joint-limit rows) come first in c."""
+        return self.sens.t.size * (self.upper_rows.size + self.lower_rows.size)
+
+    def hull_multipliers(self, multipliers: np.ndarray) -> np.ndarray:
+        """The control-point rows' part of a multiplier vector."""
+        return multipliers[self.node_rows:self.node_rows + self.hull.shape[0]]
+
+    def wrench_multipliers(self, multipliers: np.ndarray) -> np.ndarray:
+        """(N, limited): the base-wrench rows' part of a multiplier vector."""
+        start = self.node_rows + self.hull.shape[0]
+        return multipliers[start:].reshape(self.sens.t.size, self.wrench_limited.size)
 
     def derivatives(self, x: np.ndarray, multipliers: np.ndarray | None, exact: bool = True):
         """(J, ∇J, ∇²L, c, ∇c) at Θ = x.
@@ -162,17 +206,41 @@ class IntegralProblem:
         gauss_newton = 2.0 * np.einsum("nki,nk,nkj->nij", dy[:, :6], self.square_weights, dy[:, :6])
         rate_block = np.arange(r, 2 * r)
         gauss_newton[:, rate_block, rate_block] += 2.0 * self.rate_weights[:, None]
+        if self.wrench_limited.size and multipliers is not None:  # ν (|R|²/R²max − 1): 2ν/R²max (dRᵀdR + R·d²R)
+            # the dRᵀdR part is positive semi-definite and belongs to the cheap model too: without it a step that
+            # turns R to lower J looks free to the linearised |R|² ≤ R²max, and lands outside it
+            scaled = self.wrench_multipliers(np.asarray(multipliers, dtype=float)) / self.wrench_limits**2
+            for column, which in enumerate(self.wrench_limited):
+                rows = slice(3 * which, 3 * which + 3)
+                gauss_newton += 2.0 * scaled[:, column, None, None] * np.einsum("nki,nkj->nij", dy[:, rows],
+                                                                                 dy[:, rows])
+                if exact:
+                    weights[:, rows] += 2.0 * scaled[:, column, None] * y[:, rows]
         if exact:
             gauss_newton = gauss_newton + self.sens.curvature(qr, qdr, qddr, weights, dy)
         per_node = gauss_newton.reshape(n, 3, r, 3, r)
         grad = self.basis.gradient(gradient_z.reshape(n, 3, r))
         hess = self.basis.hessian(per_node)
         c = self._all_constraints(y, x)
-        node_count = nu + nl
+        node_count = self.node_rows
         near = np.flatnonzero(c[:node_count] >= -SCREEN)  # (c relative to the limit)
-        index = np.concatenate([near, node_count + np.arange(self.hull.shape[0])])
-        rows = np.vstack([self._constraint_jacobian(dy, near), self.hull])
+        hull_count = self.hull.shape[0]
+        wrench_near = np.flatnonzero(c[node_count + hull_count:] >= -SCREEN)
+        index = np.concatenate([near, node_count + np.arange(hull_count), node_count + hull_count + wrench_near])
+        rows = np.vstack([self._constraint_jacobian(dy, near), self.hull, self._wrench_jacobian(y, dy, wrench_near)])
         return self.cost(y) + self._regularisation(x), grad, hess, c, (index, rows)
+
+    def _wrench_jacobian(self, y: np.ndarray, dy: np.ndarray, flat: np.ndarray) -> np.ndarray:
+        """∇c of the base-wrench rows ``flat`` (indices into their node-major block), (M, size·r)."""
+        if not flat.size:
+            return np.zeros((0, self.size))
+        node, column = np.divmod(flat, self.wrench_limited.size)
+        which = self.wrench_limited[column]
+        rows = 3 * which[:, None] + np.arange(3)[None, :]  # (M, 3): the rows of F₀ or N₀
+        values = y[node[:, None], rows]  # (M, 3)
+        d = np.einsum("ka,kai->ki", values, dy[node[:, None], rows]) * (2.0 / self.wrench_limits[column] ** 2)[:, None]
+        d = d.reshape(flat.size, 3, self.r)
+        return np.einsum("kai,kaf->kfi", d, self.basis.stacked()[node]).reshape(flat.size, self.size)
 
     def _constraint_jacobian(self, dy: np.ndarray, flat: np.ndarray) -> np.ndarray:
         """∇c of the node constraints ``flat`` (indices into the upper-then-lower, node-major rows), (M, size·r)."""

@@ -17,23 +17,40 @@ J changes by less than ``global_tolerance`` relative: from
 ``global_intervals`` every interval is bisected up to UNIFORM_INTERVALS, then
 only those where one limit's activity switches (:class:`Level`); knots lie on
 a dyadic grid in the timing law's own parameter, so dense where the path
-changes fast. Limits that hold at the nodes but not on the
-output grid are moved inwards by twice the overshoot and the last level is
-solved again. If no plan within the limits is found the result is the
-``fixed`` motion (q_r held), when that is within them, with a note saying so.
+changes fast. J is judged converged relative to max(J, CONVERGENCE_FLOOR ×
+J(fixed)): a nearly reactionless optimum (J ≈ 1e-6 J(fixed)) floats at the
+rounding of the cost and never converges relative to itself. Limits that
+hold at the nodes but not on the output grid are moved inwards by twice the
+overshoot and the last level is solved again. If no plan within the limits
+is found the result is the ``fixed`` motion (q_r held), when that is within
+them, with a note saying so.
+
+Redundant joints with a speed limit and no acceleration limit get the
+optimiser's default acceleration bounds (:mod:`.default_bounds`), so that
+the optimum exists and the output grid resolves it; where it still does not
+(:func:`...checks.grid.worst_interval`), the problem is solved once more
+with their jerk bounded too. The base-wrench limits (``max_base_force``,
+``max_base_moment``) are constraints at every node. The steps of the joint
+accelerations from rest at t = 0 and back to rest after T (free end
+accelerations) are declared in the plan (:func:`...plan.rest_steps`).
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import JointLimitViolation, PlanningError
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
-from base_reaction_planner.core.methods.integral.objective import IntegralProblem
+from base_reaction_planner.core.methods.integral.default_bounds import (
+    OptimiserBounds,
+    describe,
+    optimiser_bounds,
+)
+from base_reaction_planner.core.methods.integral.objective import JERK, IntegralProblem
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
 from base_reaction_planner.core.model.newton_euler import inverse_dynamics
 from base_reaction_planner.core.plan import JointMotion, Plan, assemble
@@ -53,6 +70,7 @@ UNIFORM_INTERVALS = 16  # refinement bisects every interval up to this many, the
 LIMIT_TIGHTENINGS = 4  # re-solves with limits moved in by the overshoot found on the output grid
 REGULARISATION = 1e-9  # ε = this × J(fixed) × T [per (rad/s)² s]: ∫|q̇_r|² of ~1 rad/s costs ~1e-9 of J
 SQP = SQPOptions(objective_tolerance=1e-7, constraint_tolerance=1e-6, max_iterations=80)  # c relative to limits
+CONVERGENCE_FLOOR = 1e-3  # ΔJ between levels is judged relative to max(J, this × J(fixed))
 WARM_SQP = SQPOptions(objective_tolerance=1e-7, constraint_tolerance=1e-6, max_iterations=80, damping=1e-6)
 
 
@@ -98,10 +116,12 @@ class Level:
             block = mu[offset:offset + n * rows.size].reshape(n, rows.size) if rows.size else np.zeros((n, 0))
             families += [(nlp.sens.t, block[:, j] > threshold) for j in range(rows.size)]
             offset += n * rows.size
-        hull = mu[offset:] > threshold
+        hull = nlp.hull_multipliers(mu) > threshold
         for label in np.unique(nlp.hull_labels, axis=0) if nlp.hull_labels.size else ():
             rows = np.all(nlp.hull_labels == label, axis=1)
             families.append((nlp.hull_times[rows], hull[rows]))
+        wrench = nlp.wrench_multipliers(mu) > threshold
+        families += [(nlp.sens.t, wrench[:, j]) for j in range(wrench.shape[1])]
         out = []
         for times, active in families:
             change = np.flatnonzero(active[1:] != active[:-1])
@@ -148,13 +168,13 @@ class LevelGrid:
 
 
 def _level_problem(problem: PlanningProblem, weights: CostWeights, grid: LevelGrid, index: np.ndarray, q_guess,
-                   margins, regularisation: float):
+                   margins, regularisation: float, bounds: OptimiserBounds, wrench_margins=None):
     breaks = grid.times[index]
     nodes, quadrature = gauss_nodes(grid.quadrature(index), QUADRATURE_POINTS)
     guess = None if q_guess is None else _interpolate(nodes, *q_guess)
     sensitivity = PathSensitivity(problem, nodes, guess)
     basis = SplineBasis.build(nodes, breaks, problem.settings.global_zero_end_acceleration)
-    return IntegralProblem(sensitivity, basis, weights, quadrature, margins, regularisation)
+    return IntegralProblem(sensitivity, basis, weights, quadrature, margins, regularisation, bounds, wrench_margins)
 
 
 def _solve(nlp: IntegralProblem, starts: list[np.ndarray], exact: bool) -> SQPResult:
@@ -211,20 +231,29 @@ def _on_grid(problem: PlanningProblem, nlp: IntegralProblem, x: np.ndarray):
     return t, q, qd, qdd
 
 
-def _overshoot(chain, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-    """(4, m) how far samples exceed each joint's position, velocity, acceleration and effort limits (0 where not)."""
+def _overshoot(problem: PlanningProblem, q: np.ndarray, qd: np.ndarray,
+               qdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """How far samples exceed each joint's position, velocity, acceleration and effort limits, (4, m), and the
+    base-wrench limits |F₀|, |N₀|, (2,) (0 where not, and where a limit is 0: none)."""
+    chain, settings = problem.chain, problem.settings
+    dyn = inverse_dynamics(chain, q, qd, qdd)
     position = np.maximum(np.max(chain.lower_limits - q, axis=0), np.max(q - chain.upper_limits, axis=0))
     velocity = np.max(np.abs(qd), axis=0) - chain.velocity_limits
     acceleration = np.max(np.abs(qdd), axis=0) - chain.acceleration_limits
-    effort = np.max(np.abs(inverse_dynamics(chain, q, qd, qdd).joint_efforts), axis=0) - chain.effort_limits
-    return np.maximum(np.vstack([position, velocity, acceleration, effort]), 0.0)
+    effort = np.max(np.abs(dyn.joint_efforts), axis=0) - chain.effort_limits
+    wrench = np.zeros(2)
+    for i, (limit, values) in enumerate(((settings.max_base_force, dyn.base_force),
+                                         (settings.max_base_moment, dyn.base_moment))):
+        if limit > 0.0:
+            wrench[i] = max(float(np.max(np.linalg.norm(values, axis=1))) - limit, 0.0)
+    return np.maximum(np.vstack([position, velocity, acceleration, effort]), 0.0), wrench
 
 
 def _active_limits(nlp: IntegralProblem, result: SQPResult) -> list[str]:
     """Human-readable list of the limits active at the solution (positive multipliers)."""
     names = nlp.sens.chain.joint_names
     m, n = nlp.m, nlp.sens.t.size
-    quantities = ("position", "velocity", "acceleration", "effort")
+    quantities = {0: "position", 1: "velocity", 2: "acceleration", 3: "effort", JERK: "jerk"}
     out = {}
     mu = result.multipliers
     for offset, rows, side in ((0, nlp.upper_rows, "upper"), (n * nlp.upper_rows.size, nlp.lower_rows, "lower")):
@@ -235,22 +264,30 @@ def _active_limits(nlp: IntegralProblem, result: SQPResult) -> list[str]:
                 quantity, joint = divmod(int(row) - 6, m)
                 t = nlp.sens.t[hit]
                 out[(names[joint], quantities[quantity], side)] = (t.min(), t.max())
-    hull = mu[n * (nlp.upper_rows.size + nlp.lower_rows.size):]
+    hull = nlp.hull_multipliers(mu)
     for k in np.flatnonzero(hull > 1e-12 * max(1.0, abs(result.f))):
         joint, quantity, sign = nlp.hull_labels[k]
-        key = (names[joint], quantities[quantity], "upper" if sign > 0 else "lower")
+        key = (names[joint], quantities[int(quantity)], "upper" if sign > 0 else "lower")
         lo, hi = out.get(key, (np.inf, -np.inf))
         out[key] = (min(lo, nlp.hull_times[k]), max(hi, nlp.hull_times[k]))
+    wrench = nlp.wrench_multipliers(mu)
+    for column, which in enumerate(nlp.wrench_limited):
+        hit = np.flatnonzero(wrench[:, column] > 1e-12 * max(1.0, abs(result.f)))
+        if hit.size:
+            t = nlp.sens.t[hit]
+            out[("base", ("max_base_force |F0|", "max_base_moment |N0|")[which], "upper")] = (t.min(), t.max())
     return [f"{j} {qty} ({side}) at t = {lo:.3g}–{hi:.3g} s" for (j, qty, side), (lo, hi) in sorted(out.items())]
 
 
 def optimise(problem: PlanningProblem, weights: CostWeights,
-             starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None, held_start: bool = True):
+             starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None, held_start: bool = True,
+             bounds: OptimiserBounds | None = None):
     """Converged optimum: (levels, converged, the level grid, why refinement stopped short).
 
     ``starts`` maps labels to (t, q) of other plans, extra first-level guesses
     beside the held motion (q_r = q_r0), or instead of it without ``held_start``
-    (multi-start studies: benchmarks/space_arm.py).
+    (multi-start studies: benchmarks/space_arm.py). ``bounds``: the optimiser's
+    own bounds (:func:`.default_bounds.optimiser_bounds` of the problem by default).
 
     Levels bisect every spline interval until there are UNIFORM_INTERVALS,
     then only the intervals where the set of active limits changes (see
@@ -258,13 +295,15 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
     represented exactly (the breakpoints are nested).
     """
     s = problem.settings
+    bounds = optimiser_bounds(problem) if bounds is None else bounds
     grid = LevelGrid.build(problem, s.global_intervals)
     grid_index = grid.first
     levels: list[Level] = []
     guess = None  # (t, q) of the last level's solution at its nodes
     regularisation = 0.0
+    held = 0.0
     while True:
-        nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation)
+        nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation, bounds)
         red = nlp.sens.red
         if not levels:  # ε from J of the fixed motion (q_r held), the same on every level
             try:
@@ -272,7 +311,7 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
             except EvaluationFailure as exc:
                 raise exc.__cause__ if isinstance(exc.__cause__, PlanningError) else exc
             regularisation = REGULARISATION * held * problem.duration
-            nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation)
+            nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation, bounds)
             candidates = [np.zeros(nlp.size)] if held_start or not starts else []
             for t_s, q_s in (starts or {}).values():
                 offsets = _interpolate(nlp.sens.t, t_s, q_s[:, red]) - nlp.qr0
@@ -288,7 +327,8 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
             return levels, False, grid, "the optimiser did not meet the limits at the next level"
         levels.append(level)
         guess = (nlp.sens.t, nlp.node_values(result.x))
-        converged = len(levels) > 1 and abs(levels[-2].value - result.f) <= s.global_tolerance * abs(result.f)
+        scale = max(abs(result.f), CONVERGENCE_FLOOR * abs(held))  # J near 0 (nearly reactionless): vs J(fixed)
+        converged = len(levels) > 1 and abs(levels[-2].value - result.f) <= s.global_tolerance * scale
         grid_index = level.refined(uniform=level.intervals < UNIFORM_INTERVALS)
         if converged or result.violation > SQP.constraint_tolerance:
             return levels, converged, grid, ""
@@ -301,34 +341,57 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
 def plan_global(problem: PlanningProblem, objective: Objective,
                 starts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None, held_start: bool = True) -> Plan:
     """The integral-cost optimum within the limits, rest to rest; see the module docstring (and :func:`optimise`
-    for ``starts`` and ``held_start``)."""
+    for ``starts`` and ``held_start``).
+
+    Where redundant joints run on default acceleration bounds (:mod:`.default_bounds`) and the plan is still not
+    resolved by its output grid, it is solved once more with their jerk bounded as well."""
+    # here, not at the top: checks/ imports the methods through the timed plans
+    from base_reaction_planner.core.checks.grid import worst_interval
+
     started = time.perf_counter()
+    bounds = optimiser_bounds(problem)
+    plan = _plan_global(problem, objective, starts, held_start, bounds, started)
+    if not bounds.defaults or worst_interval(plan)[1] <= 1.0:
+        return plan
+    first = plan.summary.cost_integral
+    bounded = optimiser_bounds(problem, jerk=True)
+    retry = _plan_global(problem, objective, starts, held_start, bounded, started)
+    note = (f"the optimum within the default acceleration bounds (J = {first:.6g}) changes its accelerations faster "
+            "than the output grid resolves: solved again with the jerk of those joints bounded too")
+    return replace(retry, notes=retry.notes + (note,))
+
+
+def _plan_global(problem: PlanningProblem, objective: Objective, starts, held_start: bool,
+                 bounds: OptimiserBounds, started: float) -> Plan:
     chain, weights = problem.chain, objective.weights
     try:
-        levels, converged, grid, stopped = optimise(problem, weights, starts, held_start)
+        levels, converged, grid, stopped = optimise(problem, weights, starts, held_start, bounds)
     except EvaluationFailure as exc:
         raise JointLimitViolation(f"the global method found no motion it can evaluate: {exc}") from None
     final = levels[-1]
     nlp, result = final.nlp, final.result
     notes = []
     t, q, qd, qdd = _on_grid(problem, nlp, result.x)
-    margins = np.zeros((4, chain.dof))
+    margins, wrench_margins = np.zeros((4, chain.dof)), np.zeros(2)
     for _ in range(LIMIT_TIGHTENINGS):  # limits hold at the nodes; make them hold on the output grid too
-        excess = _overshoot(chain, q, qd, qdd)
-        if not np.any(excess > 0.0) or result.violation > SQP.constraint_tolerance:
+        excess, wrench_excess = _overshoot(problem, q, qd, qdd)
+        if not (np.any(excess > 0.0) or np.any(wrench_excess > 0.0)) or result.violation > SQP.constraint_tolerance:
             break
-        margins = margins + 2.0 * excess
+        margins, wrench_margins = margins + 2.0 * excess, wrench_margins + 2.0 * wrench_excess
         nlp = _level_problem(problem, weights, grid, final.grid_index, (nlp.sens.t, nlp.node_values(result.x)),
-                             margins, nlp.regularisation)
+                             margins, nlp.regularisation, bounds, wrench_margins)
         try:
             result = solve_sqp(nlp, result.x, WARM_SQP, exact=True)
         except EvaluationFailure:
             break
         t, q, qd, qdd = _on_grid(problem, nlp, result.x)
-    feasible = not np.any(_overshoot(chain, q, qd, qdd) > 0.0)
+    feasible = not np.any(_overshoot(problem, q, qd, qdd)[0] > 0.0)
     evaluations = sum(level.nlp.sens.evaluations for level in levels) + nlp.sens.evaluations
     if feasible:
         levels[-1] = Level(nlp, result, final.grid_index)
+        bounds_note = describe(problem, bounds)
+        if bounds_note:
+            notes.append(bounds_note)
         refinement = ", ".join(f"{level.intervals} intervals: J = {level.value:.10g}" for level in levels)
         notes.append(f"integral cost (Gauss quadrature, {nlp.sens.t.size} nodes); spline refinement {refinement}")
         active = _active_limits(nlp, result)
@@ -340,10 +403,16 @@ def plan_global(problem: PlanningProblem, objective: Objective,
         if not result.converged:
             notes.append(f"the optimiser stopped after {result.iterations} iterations at the last level "
                          "before its convergence test; J may be slightly above the optimum")
+        extra = t.size - problem.sample_times().size
+        if extra:
+            notes.append(f"{extra} points besides the output grid (every {problem.sample_spacing:g} s), at the "
+                         f"breakpoints and midpoints of spline intervals shorter than it, the closest two "
+                         f"{float(np.min(np.diff(t))):.3g} s apart: there the accelerations turn within less than "
+                         "one sample period")
     else:
         zero = np.zeros(nlp.size)
         t, q, qd, qdd = _on_grid(problem, nlp, zero)
-        if np.any(_overshoot(chain, q, qd, qdd) > 0.0):
+        if np.any(_overshoot(problem, q, qd, qdd)[0] > 0.0):
             raise JointLimitViolation(
                 f"no rest-to-rest motion along this path found within the joint limits of {', '.join(chain.joint_names)}"
                 " (neither the optimiser's nor the one with the redundant joints held)")
