@@ -13,6 +13,12 @@ length is planned at rest, an arm with no redundancy left gets the unique
 :mod:`~base_reaction_planner.core.timing.timed_plan`, any other request to
 the method's own function (:mod:`~base_reaction_planner.core.methods.registry`);
 the finished plan passes :func:`~base_reaction_planner.core.checks.check_plan`.
+
+A ``global`` plan that fails a check of the finished plan (the output grid,
+the joint limits, the base-wrench limits), or finds no motion within the
+joint limits, is not the user's problem while another method's plan passes
+every check: the answer is then the best of :data:`FALLBACK_METHODS` that
+does (the lowest ∫B dt of the request's cost), with a note that says so.
 """
 
 from __future__ import annotations
@@ -28,7 +34,14 @@ from base_reaction_planner.core.cost import (
     Objective,
     case_weights,
 )
-from base_reaction_planner.core.errors import InvalidRequest, PlanningError
+from base_reaction_planner.core.errors import (
+    InfeasibleTiming,
+    InvalidRequest,
+    JointLimitViolation,
+    PlanningError,
+    SingularPath,
+    UnresolvedMotion,
+)
 from base_reaction_planner.core.methods.at_rest import plan_at_rest
 from base_reaction_planner.core.methods.registry import DEFAULT_METHOD, METHODS, Method
 from base_reaction_planner.core.methods.registry import method as find_method
@@ -36,6 +49,7 @@ from base_reaction_planner.core.plan import Plan, combined_from
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.settings import REQUEST_DEFAULTS
 from base_reaction_planner.core.timing.timed_plan import (
+    TIMING_METHODS,
     check_timing,
     cycloid_problem,
     needs_timing,
@@ -44,6 +58,13 @@ from base_reaction_planner.core.timing.timed_plan import (
 
 COST_FREE_TIMINGS = ("cycloid", "time_optimal")
 """Timings that do not depend on the cost (``optimal`` and ``min_peak`` follow it)."""
+
+FALLBACK_METHODS = ("local", "pinv", "fixed")
+"""What ``global`` answers with when its own plan fails a check: the best of these (that the timing allows) that
+passes every check."""
+
+CHECK_FAILURES = (InfeasibleTiming, SingularPath, UnresolvedMotion, JointLimitViolation)
+"""The errors of :func:`~base_reaction_planner.core.checks.check_plan` (and ``global``'s own JOINT_LIMITS)."""
 
 __all__ = ["DEFAULT_METHOD", "METHODS", "PlanResult", "cost_free", "plan", "plan_cases", "plan_with_baseline"]
 
@@ -85,6 +106,40 @@ def _run(problem: PlanningProblem, method: Method, objective: Objective) -> Plan
     return method.plan(problem, objective)
 
 
+def _checked(problem: PlanningProblem, method: Method, objective: Objective) -> Plan:
+    """The method's plan through every check; for ``global`` the fallback of the module docstring."""
+    try:
+        plan = _run(problem, method, objective)
+    except JointLimitViolation as exc:  # global: neither its optimum nor the held motion within the limits
+        if method.name != "global":
+            raise
+        return _fallback(problem, objective, exc)
+    try:
+        return check_plan(plan)
+    except CHECK_FAILURES as exc:
+        if method.name != "global":
+            raise
+        return _fallback(problem, objective, exc)
+
+
+def _fallback(problem: PlanningProblem, objective: Objective, failure: PlanningError) -> Plan:
+    """The best plan of :data:`FALLBACK_METHODS` that passes every check, labelled ``global``; else ``failure``."""
+    allowed = TIMING_METHODS.get(problem.settings.timing, FALLBACK_METHODS)
+    candidates = []
+    for name in (m for m in FALLBACK_METHODS if m in allowed):
+        try:
+            candidates.append(check_plan(_run(problem, find_method(name), objective)))
+        except PlanningError:
+            continue
+    if not candidates:
+        raise failure
+    best = min(candidates, key=lambda p: p.summary.cost_integral)
+    tried = ", ".join(m for m in FALLBACK_METHODS if m in allowed)
+    note = (f"the global optimum failed a check of the finished plan ({failure.code}: {failure}); this is the "
+            f"{best.method} method's plan, the best of {tried} that passes every check")
+    return replace(best, method="global", notes=best.notes + (note,))
+
+
 def _unique(problem: PlanningProblem, method: Method, objective: Objective) -> Plan:
     """No redundant joint is left (a pose task on six joints): the motion along the path is unique, every
     method's plan is the ``fixed`` one."""
@@ -112,7 +167,7 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = REQ
         return plan_cases(problem, method, ("combined",))["combined"]
     if weights is None:
         weights = case_weights(cost)
-    return check_plan(_run(problem, chosen, Objective(cost, weights)))
+    return _checked(problem, chosen, Objective(cost, weights))
 
 
 def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
@@ -128,7 +183,7 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
         if cost_free(problem, method):
             out["combined"] = out["force"].with_cost("combined", combined)
         else:
-            plan_c = check_plan(_run(problem, chosen, Objective("combined", combined, combined)))
+            plan_c = _checked(problem, chosen, Objective("combined", combined, combined))
             spent = plan_c.summary.planning_time + force.summary.planning_time + moment.summary.planning_time
             out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent))
     return {case: out[case] for case in cases}
