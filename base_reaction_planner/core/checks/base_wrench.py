@@ -33,10 +33,21 @@ def check_base_wrench(plan: Plan) -> Plan:
 
 
 def shortest_within_limits(problem: PlanningProblem) -> str:
-    """What the time-optimal law along the path (q_r held) says about the limits, as a sentence."""
+    """What the time-optimal law along the path (q_r held) says about the limits, as a sentence.
+
+    A shortest duration above T is the fix (a duration at least that long); one at or below T is not: a law of
+    this duration within the limits exists then (in zero gravity the time-optimal motion, slowed down uniformly,
+    keeps within them, its wrench scaling with the square of the speed), so the sentence names the law instead.
+    """
     try:
         solution = shortest_law(problem)
     except PlanningError as exc:
         return f"no motion along this path meets the limits: {exc}"
-    return (f"the shortest motion along this path within the limits (redundant joints held) takes "
-            f"{solution.law.duration:.6g} s (timing: time_optimal)")
+    shortest = solution.law.duration
+    if shortest > problem.duration:
+        return (f"the shortest motion along this path within the limits (redundant joints held) takes "
+                f"{shortest:.6g} s (timing: time_optimal): ask for a duration of at least that")
+    can = "can" if not np.any(problem.chain.gravity) else "may"  # the scaling holds without gravity
+    return (f"this path {can} be timed within the limits in {problem.duration:g} s: timing min_peak with method "
+            f"fixed keeps them inside its optimisation (the fastest motion within them, timing time_optimal, takes "
+            f"{shortest:.6g} s)")
