@@ -49,6 +49,18 @@ from base_reaction_planner.core.plan import (
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.redundancy import Resolver
 
+PREDICTOR_REACH = 0.2
+"""[rad | m]: eq. (26)'s first-order step from q₀ is trusted up to this on every joint; a longer step (a
+``time_step`` of the order of the motion, or longer) predicts from the path followed with q_r held instead."""
+
+
+def _held_end(problem: PlanningProblem, path, resolver: Resolver, t0: float, t1: float, q0: np.ndarray) -> np.ndarray:
+    """q at t₁ with q_r held at q₀'s, continued along the path from q₀ (on q₀'s IK branch)."""
+    count = max(2, int(np.ceil((t1 - t0) / problem.sample_spacing)) + 1)
+    t = np.linspace(t0, t1, count)
+    red = list(resolver.split.redundant)
+    return resolver.track(t, path.evaluate(t)[0], np.tile(q0[red], (count, 1)), q0)[-1]
+
 
 class StepProblem:
     """B(C) at the end of one step, for a batch of candidate coefficient matrices."""
@@ -70,6 +82,12 @@ class StepProblem:
         jn_inv = np.linalg.inv(jac[:, self.non])
         self.dr = jn_inv @ resolver.task.error(self.r1, mo)[0]  # J_n⁻¹ Δr of eq. (26)
         self.null = -jn_inv @ jac[:, self.red]  # −J_n⁻¹ J_r of eq. (26)
+        self.base = q0  # the predictor's base: q₀ + J_n⁻¹ Δr
+        if np.max(np.abs(self.dr)) > PREDICTOR_REACH:  # a long step: predict from the held motion's end
+            self.base = _held_end(problem, path, resolver, t0, t1, q0)
+            jac = resolver.jacobian(chain_motion(self.chain, self.base))[0]
+            self.dr = np.zeros(len(self.non))
+            self.null = -np.linalg.inv(jac[:, self.non]) @ jac[:, self.red]
         self.evaluations = 0
         self._last = None
         self.sqrt_w = np.sqrt([weights.force] * 3 + [weights.moment] * 3)
@@ -80,7 +98,7 @@ class StepProblem:
         dqr = c @ self.big_f
         qdr = c @ self.f
         qddr = c @ self.fdot
-        guess = self.q0[self.non] + self.dr + dqr @ self.null.T
+        guess = self.base[self.non] + self.dr + dqr @ self.null.T
         n = c.shape[0]
         return self.resolver.complete(np.full(n, self.t1), np.tile(self.r1, (n, 1)), np.tile(self.v1, (n, 1)),
                                       np.tile(self.a1, (n, 1)), self.q0[self.red] + dqr, qdr, qddr, guess)
@@ -227,8 +245,12 @@ def _sample(problem: PlanningProblem, path: StraightLinePath | PosePath, resolve
     r, v, a = path.evaluate(t)
     non = list(resolver.split.nonredundant)
     guess = np.column_stack([np.interp(t, knot_t, knot_q[:, j]) for j in non])
-    q, qd, qdd = resolver.complete(t, r, v, a, qr, qdr, qddr, guess)
-    if np.max(np.abs(q[:, non] - guess)) > 0.1:  # Newton left the branch of the knots: continue from q₀
+    try:
+        q, qd, qdd = resolver.complete(t, r, v, a, qr, qdr, qddr, guess)
+        left = np.max(np.abs(q[:, non] - guess)) > 0.1  # Newton left the branch of the knots
+    except PlanningError:  # or found nothing from them (knots far apart: a time_step as long as the motion)
+        left = True
+    if left:  # continue from q₀
         q = resolver.track(t, r, qr, problem.start_positions)
         qd = resolver.velocities(q, v, qdr)
         qdd = resolver.accelerations(q, qd, a, qddr)
@@ -418,6 +440,10 @@ def plan_stepwise(problem: PlanningProblem, objective: Objective, method: str) -
         steps_q = tuple(s for s in steps_q if min(abs(s.time - t_j) for t_j in jump_times) > 1e-9)  # q̇ continuous
     else:
         notes.append(f"velocity-continuous; braking phase from t = {brake_start:.4g} s brings the arm to rest at T")
+        if brake_start <= 0.0:
+            notes.append(f"time_step {problem.settings.time_step:g} s leaves no optimisation step before the braking "
+                         f"phase (T = {problem.duration:g} s, local_brake_time {problem.settings.local_brake_time:g} "
+                         "s): the redundant joints stay still, the fixed method's motion")
         if steps_q:
             notes.append(_acceleration_step_note(steps_q))
     return assemble(problem, method, objective, JointMotion(t, qs, qd, qdd), started, evaluations=steps.evaluations,
