@@ -22,6 +22,10 @@ from __future__ import annotations
 
 import numpy as np
 
+INSIDE = 1e-9
+"""Every limit is moved in by this fraction (of max(1, |limit|) for positions): a step that rides a limit ends on
+it to rounding, and the finished plan's check is exact."""
+
 
 def _end_speed_reaching(target: np.ndarray, slope: float, acceleration: np.ndarray) -> np.ndarray:
     """The end speed y with y |y| / (2a) + b y = R: y = 2R / (b + √(b² + 2|R|/a)) (R / b for a = inf),
@@ -40,7 +44,9 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
     does what it can, and the finished plan's limit check has the last word.
     """
     lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    velocity, acceleration = np.abs(velocity), np.abs(acceleration)
+    lower = lower + INSIDE * np.maximum(1.0, np.abs(lower))
+    upper = upper - INSIDE * np.maximum(1.0, np.abs(upper))
+    velocity, acceleration = np.abs(velocity) * (1.0 - INSIDE), np.abs(acceleration) * (1.0 - INSIDE)
     room = brake_length / 1.5 + max(time_to_brake, 0.0)  # [s] of braking at a the end speed may need
     with np.errstate(invalid="ignore"):  # no acceleration limit and no room (local_brake_time 0): no bound
         speed = np.minimum(velocity, np.where(np.isinf(acceleration), np.inf, acceleration * room))
