@@ -185,3 +185,27 @@ def motion_of_plan(plan) -> Motion:
                   jump_times=tuple(j.time for j in plan.jumps),
                   acceleration_step=max((s.size for s in steps), default=0.0),
                   acceleration_step_times=tuple(s.time for s in steps))
+
+
+def undeclared_end_acceleration(plan) -> float:
+    """How much acceleration [rad/s² | m/s²] a plan at rest at its ends commands at its first or last sample beyond
+    what it declares: a step from rest at t = 0, or back to rest at T, in ``acceleration_steps`` (0 if none).
+
+    A controller holds the arm at rest before the first and after the last point: whatever q̈ those points carry
+    is a step there, and the summary must count it.
+    """
+    out = 0.0
+    for k in (0, -1):
+        t = float(plan.time[k])
+        declared = [s for s in plan.acceleration_steps if abs(s.time - t) <= 1e-9]
+        commanded = np.abs(plan.accelerations[k])
+        if declared:
+            step = declared[0]
+            side = step.acceleration_after if k == 0 else step.acceleration_before
+            rest = step.acceleration_before if k == 0 else step.acceleration_after
+            out = max(out, float(np.max(np.abs(side - plan.accelerations[k]))), float(np.max(np.abs(rest))))
+            if plan.summary.max_acceleration_step < step.size * (1 - 1e-12):
+                out = max(out, step.size)
+        else:
+            out = max(out, float(np.max(commanded)))
+    return out

@@ -16,6 +16,7 @@ from base_reaction_planner.core.cost import COST_CASES
 from base_reaction_planner.core.errors import InvalidRequest
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import newton_euler as ne
+from helpers.plan_oracle import undeclared_end_acceleration
 from helpers.planning_fixtures import (
     REPORT_DURATION,
     REPORT_START,
@@ -159,6 +160,14 @@ def test_executable_plans_start_and_end_at_rest_without_jumps(method):
         assert plan.jumps == ()
         assert np.max(_speeds(plan)[0]) <= 1e-12
         assert np.max(_speeds(plan)[-1]) <= 1e-12
+
+
+@pytest.mark.parametrize("method", EXECUTABLE)
+def test_no_plan_commands_an_acceleration_at_its_ends_it_does_not_declare(method):
+    """Before the first point and after the last the arm is held at rest: the q̈ those points carry is a step,
+    declared (with the wrench on both sides) and counted in the summary, or zero."""
+    for plan in report_cases(method).values():
+        assert undeclared_end_acceleration(plan) <= 1e-9, (plan.cost, plan.accelerations[[0, -1]])
 
 
 @pytest.mark.parametrize("method,tolerance", [("fixed", 1e-6), ("pinv", 1e-6), ("global", 1e-6), ("local", 5e-5)])

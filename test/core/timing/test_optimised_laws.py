@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import re
 
 import numpy as np
 import pytest
@@ -46,6 +47,7 @@ from base_reaction_planner.core.timing.coefficients import (
 )
 from base_reaction_planner.core.timing.phase_plane_law import PhasePlaneLaw
 from helpers.pinocchio_oracle import pin_base_reaction, pinocchio_model
+from helpers.plan_oracle import undeclared_end_acceleration
 from helpers.planning_fixtures import (
     REPORT_DURATION,
     REPORT_GOAL,
@@ -378,6 +380,61 @@ def test_cycloid_above_a_force_limit_is_refused_with_peak_and_shortest_duration(
         planner.plan(report_problem(max_base_force=10.0), "fixed", "force")
     text = str(err.value)
     assert "22.73" in text and "max_base_force 10 N" in text and "1.9004" in text and "time_optimal" in text
+
+
+def test_a_refusal_never_proposes_a_duration_shorter_than_the_request():
+    """The cycloid of 2 s reaches 22.7 N; the fastest motion within 10 N takes 1.9 s, so 2 s is no fix to ask for:
+    the message names the law that keeps 10 N in 2 s instead. Within 4 N the shortest motion is longer than 2 s:
+    that duration is the fix."""
+    with pytest.raises(InfeasibleTiming) as err:
+        planner.plan(report_problem(max_base_force=10.0), "fixed", "force")
+    text = str(err.value)
+    assert "can be timed within the limits in 2 s" in text and "min_peak" in text and "at least" not in text
+    shortest = float(re.search(r"time_optimal, takes ([\d.]+) s", text).group(1))
+    assert shortest < REPORT_DURATION
+    plan = planner.plan(timed("min_peak", max_base_force=10.0), "fixed", "force")  # what the message says
+    assert np.max(np.linalg.norm(pin_wrench(plan)[0], axis=1)) <= 10.0 * 1.001
+    with pytest.raises(InfeasibleTiming) as err:
+        planner.plan(report_problem(max_base_force=4.0), "fixed", "force")
+    longer = float(re.search(r"takes ([\d.]+) s \(timing: time_optimal\): ask for a duration of at least",
+                             str(err.value)).group(1))
+    assert longer > REPORT_DURATION
+
+
+@functools.cache
+def global_optimal_within(force: float):
+    return planner.plan(timed("optimal", max_base_force=force), "global", "force")
+
+
+def test_global_with_the_optimal_timing_keeps_a_base_force_limit_fixed_keeps():
+    """global + optimal + max_base_force 10 N on the report's arm: the limit is a constraint of global's own
+    optimisation too (|F0|² ≤ 10² at its nodes), so it plans where it answered INFEASIBLE_TIMING (11.3 N at the
+    end of the motion), and at or below fixed's J under the optimal law within the same limit."""
+    fixed = timed_plan("optimal", max_base_force=10.0)
+    plan = global_optimal_within(10.0)
+    force = np.linalg.norm(pin_wrench(plan)[0], axis=1)
+    assert np.max(force) <= 10.0 * (1 + 1e-3)  # the planner's own check allows 1e-3 (its grids' accuracy)
+    assert np.max(force) >= 10.0 * (1 - 1e-3)  # and it binds
+    assert any("max_base_force |F0| (upper)" in n for n in plan.notes), plan.notes
+    assert not any("failed a check" in n for n in plan.notes)  # global's own plan, not a fallback
+    assert plan.summary.cost_integral <= fixed.summary.cost_integral * (1 + 1e-9)
+    assert_on_the_line_at_rest(plan, REPORT_DURATION)
+    assert undeclared_end_acceleration(plan) <= 1e-9
+
+
+def test_global_keeps_a_base_moment_limit_under_the_cycloid():
+    """The base-wrench rows hold under the cycloid as well: a moment limit a little below the free optimum's peak
+    binds (one redundant joint can lower the peak at t = 0.05 s by a few 1e-3 only), and fixed, whose peak is above
+    the limit, is refused."""
+    free = timed_plan("cycloid", "global", "moment")
+    peak = float(np.max(np.linalg.norm(free.base_moment, axis=1)))
+    limit = round(0.999 * peak, 3)
+    plan = planner.plan(report_problem(max_base_moment=limit), "global", "moment")
+    moment = np.linalg.norm(pin_wrench(plan)[1], axis=1)
+    assert limit * (1 - 1e-3) <= np.max(moment) <= limit * (1 + 1e-3)
+    assert plan.summary.cost_integral >= free.summary.cost_integral * (1 - 1e-6)
+    with pytest.raises(InfeasibleTiming):
+        planner.plan(report_problem(max_base_moment=limit), "fixed", "moment")
 
 
 def test_min_peak_below_the_lowest_peak_is_refused_with_the_shortest_duration():

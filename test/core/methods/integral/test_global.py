@@ -222,6 +222,48 @@ def test_an_unmeetable_velocity_limit_is_an_error_not_a_violating_plan():
         planner.plan(problem, "fixed", "force")
 
 
+def _effort_window(joint: int) -> tuple[float, float]:
+    """(lower, upper): an effort limit on ``joint`` between the unconstrained global force optimum's most negative
+    effort and everything else of it and of fixed's (which then meets the limit with margin)."""
+    free, fixed = report_plan("global", "force"), report_plan("fixed", "force")
+    negative = -float(free.joint_efforts[:, joint].min())
+    others = max(float(free.joint_efforts[:, joint].max()), float(np.abs(fixed.joint_efforts[:, joint]).max()))
+    return others, negative
+
+
+def test_an_effort_limit_that_binds_on_its_negative_side_is_kept():
+    """|τ₁| ≤ e with e between the held motion's largest |τ₁| and the free optimum's −min τ₁: only the lower side
+    binds. The plan keeps it at every sample (efforts from Pinocchio's RNEA), rides it, and is still an optimum
+    of global's own (not the held motion, not another method's plan): between the free optimum and fixed."""
+    from helpers.pinocchio_oracle import pin_base_reaction, pinocchio_model
+
+    others, negative = _effort_window(0)
+    assert negative > 1.05 * others  # the unconstrained optimum needs more on its negative side than anything else
+    limit = 0.5 * (others + negative)
+    plan = planner.plan(_limited_problem(effort=limit), "global", "force")
+    model, _ = pinocchio_model("nasa_4dof")
+    data = model.createData()
+    tau = np.array([pin_base_reaction(model, data, q, qd, qdd)[2]
+                    for q, qd, qdd in zip(plan.positions, plan.velocities, plan.accelerations)])[:, 0]
+    assert tau.min() >= -limit * (1 + 1e-9) and tau.max() < 0.99 * limit
+    assert tau.min() <= -limit * (1 - 1e-3)  # it binds
+    notes = " | ".join(plan.notes)
+    assert "joint_1 effort (lower)" in notes and "failed a check" not in notes and "holds the redundant" not in notes
+    j, j_free, j_fixed = (cost_of(p, FORCE) for p in (plan, report_plan("global", "force"), report_plan("fixed", "force")))
+    assert j_free < j < j_fixed - 0.1 * (j_fixed - j_free), (j_free, j, j_fixed)
+    assert tracking_error(plan) <= 1e-9 and wrench_mismatch(plan) <= 1e-12
+
+
+def test_the_output_grid_check_sees_an_effort_below_its_negative_limit():
+    """Limits that hold at the nodes are checked again on the output grid, on both sides of each."""
+    plan = report_plan("global", "force")
+    others, negative = _effort_window(0)
+    problem = _limited_problem(effort=0.5 * (others + negative))
+    excess, wrench = global_planner._overshoot(problem, plan.positions, plan.velocities, plan.accelerations)
+    assert excess[3, 0] == pytest.approx(negative - 0.5 * (others + negative), rel=1e-9)
+    assert np.all(excess[[0, 1, 2]] == 0.0) and np.all(excess[3, 1:] == 0.0) and np.all(wrench == 0.0)
+
+
 # --- the 7-joint chain, 4 redundant joints ---------------------------------------------------
 
 
