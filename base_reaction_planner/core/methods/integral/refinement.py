@@ -388,12 +388,14 @@ def _plan_global(problem: PlanningProblem, objective: Objective, starts, held_st
     feasible = not np.any(_overshoot(problem, q, qd, qdd)[0] > 0.0)
     evaluations = sum(level.nlp.sens.evaluations for level in levels) + nlp.sens.evaluations
     if feasible:
-        levels[-1] = Level(nlp, result, final.grid_index)
         bounds_note = describe(problem, bounds)
         if bounds_note:
             notes.append(bounds_note)
         refinement = ", ".join(f"{level.intervals} intervals: J = {level.value:.10g}" for level in levels)
         notes.append(f"integral cost (Gauss quadrature, {nlp.sens.t.size} nodes); spline refinement {refinement}")
+        if nlp is not final.nlp:
+            notes.append(f"limits that held at the nodes but not on the output grid were moved in by twice their "
+                         f"overshoot there and the last level solved again: J = {result.f:.10g}")
         active = _active_limits(nlp, result)
         if active:
             notes.append("active limits: " + "; ".join(active))
