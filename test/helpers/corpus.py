@@ -76,7 +76,14 @@ def problem(arm: str, **settings) -> PlanningProblem:
 
 
 def pinocchio_case(arm: str) -> tuple[str, str, str, str, tuple[float, float, float]]:
-    """(URDF text, root, tip, base frame, tool point) for :class:`helpers.pinocchio_oracle.PinocchioArm`."""
+    """(URDF text, root, tip, base frame, tool point) for :class:`helpers.pinocchio_oracle.PinocchioArm`.
+
+    SO-100 names its jaw joint like its tip link (``gripper``), which Pinocchio's model reduction cannot tell
+    apart: the jaw joint (off the chain, held at zero) is renamed in Pinocchio's copy of the text.
+    """
     p = configuration(arm).params
-    return (urdf_text(arm), p["robot.base_link"], p["robot.tip_link"], p["robot.base_frame"] or p["robot.base_link"],
+    xml = urdf_text(arm)
+    if arm == "so100":
+        xml = xml.replace('<joint name="gripper" type="revolute">', '<joint name="gripper_jaw" type="revolute">', 1)
+    return (xml, p["robot.base_link"], p["robot.tip_link"], p["robot.base_frame"] or p["robot.base_link"],
             tuple(p["robot.tool_xyz"]))

@@ -188,3 +188,13 @@ def test_a_massless_body_with_an_indefinite_inertia_is_refused():
     xml = _edit('ixx="0.05" ixy="0.002" ixz="-0.001" iyy="0.04"', 'ixx="0.05" ixy="0.002" ixz="-0.001" iyy="-0.04"', xml)
     message = _chain_error(xml)
     assert "URDF link 'link1'" in message and "positive semi-definite" in message
+
+
+def test_an_unphysical_inertia_is_an_error_of_the_chains_that_take_its_link():
+    """The mast's indefinite tensor (helpers.urdf_cases.POINT_MASSES) hangs off the base of the arm's chain, so
+    that chain loads; a chain through the mast takes it and is refused, naming the link and its moments."""
+    from helpers.urdf_cases import POINT_MASSES
+
+    assert chain_from_urdf(POINT_MASSES, "base_link", "tool0").dof == 4
+    message = _chain_error(POINT_MASSES, "base_link", "mast")
+    assert "URDF link 'mast'" in message and "not positive semi-definite" in message and "-3.5e-08" in message
