@@ -48,7 +48,7 @@ SEVEN = with_joint(seven_dof_chain(), "joint_4", lower=-0.3, upper=0.6)  # a fin
 SEVEN_ORACLE = Oracle("seven_dof", SEVEN)
 SEVEN_REDUNDANT = ("joint_2", "joint_5", "joint_6", "joint_7")
 PLANNING_CODES = {"invalid_request", "invalid_start_state", "goal_unreachable", "infeasible_timing",
-                  "singular_path", "joint_limits"}
+                  "singular_path", "unresolved_motion", "joint_limits"}
 
 
 def log_uniform(low: float, high: float):

@@ -44,8 +44,8 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
     does what it can, and the finished plan's limit check has the last word.
     """
     lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    lower = np.where(np.isfinite(lower), lower + INSIDE * np.maximum(1.0, np.abs(lower)), lower)
-    upper = np.where(np.isfinite(upper), upper - INSIDE * np.maximum(1.0, np.abs(upper)), upper)
+    lower = lower + np.where(np.isfinite(lower), INSIDE * np.maximum(1.0, np.abs(lower)), 0.0)
+    upper = upper - np.where(np.isfinite(upper), INSIDE * np.maximum(1.0, np.abs(upper)), 0.0)
     velocity, acceleration = np.abs(velocity) * (1.0 - INSIDE), np.abs(acceleration) * (1.0 - INSIDE)
     room = brake_length / 1.5 + max(time_to_brake, 0.0)  # [s] of braking at a the end speed may need
     with np.errstate(invalid="ignore"):  # no acceleration limit and no room (local_brake_time 0): no bound

@@ -84,3 +84,19 @@ def test_local_without_a_braking_phase_plans_and_ends_moving():
     assert np.all(np.isfinite(plan.positions))
     assert plan.summary.end_speed > 0.1  # no braking: q̇_r is still large at T
     assert plan.summary.cost_integral < report_plan("local", "force").summary.cost_integral  # braking costs
+
+
+@pytest.mark.parametrize("time_step", [5.0, 2.0, 1.9])
+@pytest.mark.parametrize("method", ["local", "report"])
+def test_a_time_step_as_long_as_the_motion_plans_one_step(method, time_step):
+    """T = 2 s: a step of 1.9 s or more leaves ``local`` no step before its braking phase (0.5 s), and ``report``
+    one step. Both plan the line (it used to be GOAL_UNREACHABLE: eq. 26 predicted the step end across the whole
+    line from q₀). ``local`` then holds the redundant joint still: the fixed motion, and it says so."""
+    from helpers.planning_fixtures import report_problem, tracking_error
+
+    plan = planner.plan(report_problem(time_step=time_step), method, "force")
+    assert tracking_error(plan) <= 1e-9
+    if method == "local":
+        fixed = report_plan("fixed", "force")
+        np.testing.assert_allclose(plan.positions, fixed.positions, rtol=0, atol=1e-9)
+        assert any("leaves no optimisation step" in n for n in plan.notes), plan.notes
