@@ -9,6 +9,7 @@
 #                (another arm: make run PARAMS=config/space_arm_7dof.yaml URDF=config/space_arm_7dof.urdf)
 #   make demo    tools/demo.py
 #   make bench   benchmarks/run.py, service_call.py, space_arm.py, timing.py, service_load.py
+#   make corpus  every method, cost and timing on the third-party arms: docs-pending/corpus.md
 #   make mutate  mutation testing of core/ (mutmut; slow, not in CI)
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
@@ -55,7 +56,7 @@ STAMP_REQS := $(VENV)/.stamp-requirements
 STAMP_IFACES := $(VENV)/.stamp-interfaces
 STAMP_PKG := $(VENV)/.stamp-package
 
-.PHONY: venv test lint pytest run demo bench mutate lock clean ros-env
+.PHONY: venv test lint pytest run demo bench corpus mutate lock clean ros-env
 
 venv: $(STAMP_PKG)
 
@@ -124,6 +125,11 @@ bench: $(STAMP_PKG)
 	$(VPY) benchmarks/space_arm.py
 	$(VPY) benchmarks/timing.py
 	$(VPY) benchmarks/service_load.py
+
+# Every method, cost and timing on the third-party arms (test/data/corpus): prints the table and writes
+# docs-pending/corpus.md. Long (an hour or more on a loaded 2-core machine); not part of make bench.
+corpus: $(STAMP_PKG)
+	$(VPY) benchmarks/corpus.py
 
 # Mutation testing of the core (mutmut, in place with backups; by hand, not in CI: hours for all of core/).
 # MUTATE_PATHS narrows it, e.g. make mutate MUTATE_PATHS=base_reaction_planner/core/planner.py
