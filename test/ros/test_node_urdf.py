@@ -288,3 +288,24 @@ def test_a_bad_start_is_refused_with_the_reason(ros_context, overrides, pattern)
     with pytest.raises(parameters.ConfigError, match=pattern):
         PlannerNode(context=ros_context, cli_args=["--ros-args", "--params-file", str(ARM_PARAMS)],
                     parameter_overrides=[Parameter(k, value=v) for k, v in overrides.items()])
+
+
+def test_a_third_party_arm_without_acceleration_limits_says_which_joints_ran_on_a_default_bound(rig, tmp_path):
+    """SO-100 (example-robot-data) with its corpus params file: the default method plans, and the response's
+    message names the redundant joints that ran on the optimiser's default acceleration bound, with its value
+    (speed limit 1 rad/s / (4 x 0.01 s) = 25 rad/s^2), and the end steps the summary counts."""
+    from helpers import corpus
+
+    tree = yaml.safe_load(corpus.params_path("so100").read_text())
+    path = tmp_path / "so100.yaml"
+    path.write_text(yaml.safe_dump({"/**": tree[NODE]}))
+    planner = rig.start_planner({"robot_description": corpus.urdf_text("so100"), "wrench_publish_mode": "burst"},
+                                params_file=path)
+    response = planner.call(cost="force")
+    assert response.success and response.executable, response.message
+    assert "default acceleration bounds" in response.message, response.message
+    for joint in ("wrist_flex", "wrist_roll"):
+        assert f"{joint} 25 rad/s^2" in response.message
+    assert "back to rest after T" in response.message
+    plan, baseline = core_plan(planner.node.parameters_snapshot(), method="global", cost="force")
+    assert_response_matches_plan(response, plan, baseline)

@@ -205,7 +205,9 @@ def output_times(problem: PlanningProblem, breaks: np.ndarray) -> np.ndarray:
     Where refinement made the spline finer than the grid (near limit switches,
     where an acceleration turns from one bound to the other within a few
     milliseconds), the trajectory carries those extra points, so that its
-    samples resolve the motion (:mod:`...checks.grid`).
+    samples resolve the motion (:mod:`...checks.grid`). They are rounded to
+    whole nanoseconds, the resolution of ROS time: a trajectory point's
+    ``time_from_start`` is then the time its sample was taken at.
     """
     t = problem.sample_times()
     spacing = float(np.min(np.diff(t))) if t.size > 1 else problem.duration
@@ -213,7 +215,7 @@ def output_times(problem: PlanningProblem, breaks: np.ndarray) -> np.ndarray:
     extra = np.concatenate([breaks[short], breaks[short + 1], 0.5 * (breaks[short] + breaks[short + 1])])
     if extra.size == 0:
         return t
-    extra = extra[(extra > 0.0) & (extra < t[-1])]
+    extra = np.round(extra[(extra > 0.0) & (extra < t[-1])] * 1e9) / 1e9  # on whole ns: ROS time sends them exactly
     near = np.min(np.abs(extra[:, None] - t[None, :]), axis=1) < 1e-6  # within a microsecond of a sample
     return np.unique(np.concatenate([t, extra[~near]]))
 

@@ -151,3 +151,19 @@ def test_local_plans_the_space_arm_within_its_limits(cost):
     assert np.all(plan.positions >= CHAIN.lower_limits) and np.all(plan.positions <= CHAIN.upper_limits)
     assert max(np.max(use["velocity"]), np.max(use["acceleration"])) > 0.99  # a bound is what holds it
     assert plan.summary.cost_integral < 0.9 * planner.plan(problem(), "fixed", cost).summary.cost_integral
+
+
+def test_the_extra_points_of_a_global_plan_are_said_and_on_whole_nanoseconds():
+    """Where the accelerations turn within less than a sample period the trajectory carries extra points: every
+    regular point is there, the extras are counted in a note with the smallest spacing, and each lies on a whole
+    nanosecond (ROS time's resolution), so time_from_start is the time its sample was taken at."""
+    plan = limited_plan("global")
+    regular = plan.problem.sample_times()
+    assert np.all(np.isin(regular, plan.time))
+    extra = plan.time.size - regular.size
+    assert extra > 0
+    note = next(n for n in plan.notes if "points besides the output grid" in n)
+    assert note.startswith(f"{extra} points besides the output grid (every 0.01 s)")
+    assert f"the closest two {float(np.min(np.diff(plan.time))):.3g} s apart" in note
+    ns = plan.time * 1e9
+    np.testing.assert_allclose(ns, np.round(ns), rtol=0, atol=1e-3)
