@@ -4,12 +4,18 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights, Objective, combined_weights
-from base_reaction_planner.core.model.kinematics import chain_frames
-from base_reaction_planner.core.model.newton_euler import base_wrench, inverse_dynamics, momentum
+from base_reaction_planner.core.model.kinematics import ChainFrames, chain_frames
+from base_reaction_planner.core.model.newton_euler import (
+    Dynamics,
+    base_wrench,
+    inverse_dynamics,
+    momentum,
+)
 from base_reaction_planner.core.problem import PlanningProblem
 
 
@@ -46,9 +52,9 @@ class AccelerationStep:
     moment_before: np.ndarray  # N₀(t⁻) [N m]
     moment_after: np.ndarray  # N₀(t⁺) [N m]
 
-    @property
+    @cached_property
     def size(self) -> float:
-        """max_i |Δq̈_i| [rad/s² | m/s²]."""
+        """max_i |Δq̈_i| [rad/s² | m/s²] (computed once: the summary and the checks ask for every step's)."""
         return float(np.max(np.abs(self.acceleration_after - self.acceleration_before)))
 
 
@@ -202,22 +208,25 @@ class JointMotion:
 def assemble(problem: PlanningProblem, method: str, objective: Objective, motion: JointMotion, started: float, *,
              evaluations: int = 0, jumps: tuple[Jump, ...] = (), steps: StepRecord | None = None,
              executable: bool = True, notes: tuple[str, ...] = (),
-             acceleration_steps: tuple[AccelerationStep, ...] = ()) -> Plan:
+             acceleration_steps: tuple[AccelerationStep, ...] = (), frames: ChainFrames | None = None,
+             dynamics: Dynamics | None = None, targets: np.ndarray | None = None) -> Plan:
     """A method's motion as a :class:`Plan`: the base reaction (Newton–Euler) at every sample, and the summary.
 
     ``started`` = time.perf_counter() when the method started; ``evaluations``:
     base-wrench evaluations it spent; the rest is what the method knows of its
     own motion (velocity jumps, its step record, acceleration steps, notes). The steps from and back to rest at
     the ends (:func:`rest_steps`) are added here, for every method.
+    A method that has already computed them at the samples passes the frames of q, the dynamics of
+    (q, q̇, q̈) and the path's targets r(t) (``problem.path().evaluate(t)[0]``); they are computed here otherwise.
     """
     t, q, qd, qdd = motion.time, motion.positions, motion.velocities, motion.accelerations
     ends = rest_steps(problem, motion, tuple(acceleration_steps))
     acceleration_steps = tuple(sorted(tuple(acceleration_steps) + ends, key=lambda s: s.time))
     if ends:
         notes = tuple(notes) + (rest_step_note(ends),)
-    dyn = inverse_dynamics(problem.chain, q, qd, qdd)
-    targets = problem.path().evaluate(t)[0]
-    frames = chain_frames(problem.chain, q)
+    dyn = inverse_dynamics(problem.chain, q, qd, qdd) if dynamics is None else dynamics
+    targets = problem.path().evaluate(t)[0] if targets is None else targets
+    frames = chain_frames(problem.chain, q) if frames is None else frames
     summary = summarise(problem, objective, motion, dyn.base_force, dyn.base_moment, frames, targets, started,
                         evaluations, tuple(jumps), tuple(acceleration_steps))
     return Plan(

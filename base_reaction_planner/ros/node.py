@@ -20,7 +20,12 @@ A thin adapter around the ROS-free core (:mod:`base_reaction_planner.core`):
   unset unless the params file or ``ros2 param set`` gives a value; setting
   one to "not set" removes the override); changes are validated as a whole
   (the would-be parameter set must build a chain, settings and a problem), a
-  bad one is refused with the reason and the old value stays. The robot model
+  bad one is refused with the reason and the old value stays. Values as the ROS 2
+  tools deliver them (``ros2 param load`` / ``set`` re-parse a value's text:
+  ``1e-10`` comes as a string, a dumped ``null`` as 'None'; rcl reads a ``null``
+  at start-up as 'null') are first put back in their kind
+  (:mod:`base_reaction_planner.parameters.cli_values`), so what ``ros2 param
+  dump`` writes loads back, at run time and as ``--params-file``. The robot model
   is ``robot_description`` (URDF) if set, else the DH table; it is built when
   the model's parameters change, not per request.
 
@@ -32,12 +37,23 @@ playback timer each have their own group, so the latest joint state is taken
 in, and a running playback continues, while a request is being planned.
 Parameter changes are served by the node's default group; each request plans
 with the configuration (parameters and arm) in force when it starts.
+
+Shutdown (``planner_node`` on SIGINT or SIGTERM, e.g. Ctrl-C or ``ros2 launch``
+stopping it): the node stops serving (:meth:`PlannerNode.stop_serving`): the
+running plan is cancelled (:mod:`base_reaction_planner.core.cancellation`) and
+answered ``CANCELLED``, "node shutting down: the plan was cancelled", a request
+taken after that is answered at once the same way ("... the request was not
+planned"); then the executor, the node and the ROS context are shut down, in
+that order, and the process exits 0, within about a second of the signal.
 """
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
 import threading
+import time
 import traceback
 from dataclasses import dataclass
 
@@ -49,16 +65,19 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.logging import get_logger
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 
 from base_reaction_planner import parameters
-from base_reaction_planner.core import planner
-from base_reaction_planner.core.errors import PlanningError
+from base_reaction_planner.core import cancellation, planner
+from base_reaction_planner.core.errors import PlanningCancelled, PlanningError
 from base_reaction_planner.core.model import joint_limits
+from base_reaction_planner.core.warm_up import warm_up
 from base_reaction_planner.ros import conversions as conv
 from base_reaction_planner.ros.parameter_declarations import (
     joint_limit_descriptor,
     parameter_descriptor,
+    retyped,
 )
 from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
@@ -71,6 +90,13 @@ plan at once (201 samples for the report's example): subscribers that want
 every sample of a burst need a depth at least the number of samples."""
 PLAYBACK_PERIOD = 0.005
 """Tick of the realtime playback timer [s]; each tick publishes every sample that is due."""
+SHUTDOWN_GRACE = 2.0
+"""Seconds a shutdown gives the running plan to stop and its answer to be handed to rclpy."""
+SHUTDOWN_DRAIN = 0.1
+"""After that, the executor spins on until no request was answered for this long [s] (at most
+:data:`SHUTDOWN_GRACE` more): the answers leave, and requests already received are answered."""
+CANCELLED_PLAN = 'node shutting down: the plan was cancelled'
+CANCELLED_REQUEST = 'node shutting down: the request was not planned'
 
 @dataclass
 class _Playback:
@@ -92,8 +118,13 @@ class PlannerNode(Node):
         self._playback_lock = threading.Lock()
         self._latest_joint_state = None
         self._playback: _Playback | None = None
+        self._requests = threading.Condition()  # guards the two below
+        self._running: set[cancellation.CancellationToken] = set()  # one per request being served
+        self._answered = 0  # requests served so far
+        self._stopping = False
 
         self._candidate: parameters.Configuration | None = None  # checked by the last parameter change
+        self._retype_overrides()
         try:
             self._declare_parameters()
             chain = parameters.build_chain(self._read_parameters())
@@ -104,6 +135,7 @@ class PlannerNode(Node):
         except parameters.ConfigError:
             self.destroy_node()
             raise
+        self.add_pre_set_parameters_callback(self._before_set_parameters)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._after_set_parameters)
 
@@ -120,6 +152,8 @@ class PlannerNode(Node):
             PLAYBACK_PERIOD, self._on_playback_tick, callback_group=self._playback_group, autostart=False)
         self._service = self.create_service(
             PlanPointToPoint, SERVICE_NAME, self._serve, callback_group=self._service_group)
+        self._warm_up_thread = threading.Thread(target=self._warm_up, name='warm_up', daemon=True)
+        self._warm_up_thread.start()
         params = self._configuration.params
         self.get_logger().info(parameters.model_summary(params, self._configuration.chain))
         self.get_logger().info(
@@ -127,7 +161,32 @@ class PlannerNode(Node):
             f"({params['wrench_publish_mode']}), methods {', '.join(planner.METHODS)}, "
             f"default {params['method']}/{params['cost']}; requests are queued")
 
+    def kernels_loaded(self, timeout: float | None = None) -> bool:
+        """Whether the background loading of the compiled kernels has ended (waiting up to ``timeout`` s)."""
+        self._warm_up_thread.join(timeout)
+        return not self._warm_up_thread.is_alive()
+
+    def _warm_up(self) -> None:
+        """Load the compiled kernels (core.warm_up) in the background, so that the first request does not."""
+        try:
+            seconds = warm_up()
+            if seconds:
+                self.get_logger().debug(f'compiled kernels loaded in {seconds:.2f} s')
+        except Exception as exc:  # noqa: BLE001 - never fatal: the first request then loads them itself
+            try:
+                self.get_logger().warning(f'loading the compiled kernels failed: {exc}')
+            except Exception:  # noqa: BLE001 - the node may be gone already
+                pass
+
     # ------------------------------------------------------------ parameters
+
+    def _retype_overrides(self) -> None:
+        """Start-up values (params files, ``-p``) as their parameters' kinds: rcl reads a dumped ``null`` as the
+        string 'null' (a ``joint_limits.*`` entry not set), ``-p duration:=2`` as an integer (a float)."""
+        overrides = getattr(self, '_parameter_overrides', None)
+        if overrides:
+            for name, parameter in list(overrides.items()):
+                overrides[name] = retyped(parameter)
 
     def _declare_parameters(self) -> None:
         for spec in parameters.PARAMETERS:
@@ -152,7 +211,8 @@ class PlannerNode(Node):
     def _check_no_unknown_overrides(self, chain) -> None:
         """A params-file key (or override) that no parameter declares is an error, not ignored."""
         overrides = getattr(self, '_parameter_overrides', {}) or {}
-        unknown = sorted(name for name in overrides if not self.has_parameter(name))
+        unknown = sorted(name for name, parameter in overrides.items() if not self.has_parameter(name)
+                         and not (joint_limits.is_joint_limit(name) and parameter.value is None))  # not set: nothing
         limits = [name for name in unknown if joint_limits.is_joint_limit(name)]
         if limits:
             try:
@@ -198,6 +258,45 @@ class PlannerNode(Node):
                 else:
                     params[param.name] = parameters.check_value(param.name, param.value)
 
+    def _before_set_parameters(self, changes) -> list:
+        """Changes as the ROS 2 tools meant them, before rclpy checks their types (every set from outside).
+
+        ``ros2 param load`` / ``set`` re-parse values as text: ``1e-10`` (a
+        dumped float) arrives as a string, a dumped null as 'None'
+        (:func:`~base_reaction_planner.ros.parameter_declarations.retyped`). And the
+        ``joint_limits.*`` entries of the arm the changes build are declared, so that
+        one atomic set can carry a new arm with its limits; entries of joints it
+        lacks stay undeclared (rclpy refuses them). If the changes build no arm,
+        those entries are left out: the set is refused for the arm's reason.
+        """
+        changes = [retyped(p) for p in changes]
+        new = [p.name for p in changes
+               if joint_limits.is_joint_limit(p.name) and p.value is not None and not self.has_parameter(p.name)]
+        if not new:
+            return changes
+        joints = self._joints_after(changes)
+        if joints is None:
+            return [p for p in changes if p.name not in new]
+        for name in new:
+            try:
+                joint, _ = joint_limits.split_name(name)
+            except joint_limits.JointLimitsError:
+                continue
+            if joint in joints:
+                self.declare_parameter(name, None, joint_limit_descriptor(name), ignore_override=True)
+        return changes
+
+    def _joints_after(self, changes) -> tuple[str, ...] | None:
+        """The joints of the arm the model entries among ``changes`` build; None if they build none."""
+        params = self.parameters_snapshot()
+        model = [p for p in changes if p.name in parameters.MODEL_PARAMETERS]
+        try:
+            self._apply(params, model)
+            return parameters.build_chain({k: v for k, v in params.items()
+                                           if not joint_limits.is_joint_limit(k)}).joint_names
+        except parameters.ConfigError:
+            return None
+
     def _on_set_parameters(self, changes) -> SetParametersResult:
         """Check the parameter set the changes would make (the arm rebuilt only if a model entry changes)."""
         current = self.configuration()
@@ -223,9 +322,17 @@ class PlannerNode(Node):
             self._configuration = candidate
         if candidate.chain is not current.chain:
             self.get_logger().info(parameters.model_summary(params, candidate.chain))
+            self._undeclare_joint_limits_of_other_joints(candidate.chain)
         elif not any(joint_limits.is_joint_limit(p.name) and p.value is None for p in changes):
             return  # an unset entry is undeclared by rclpy: declared again below
         self._declare_joint_limits(candidate.chain, use_overrides=False)  # declaring runs the callbacks
+
+    def _undeclare_joint_limits_of_other_joints(self, chain) -> None:
+        """Unset ``joint_limits.*`` entries of joints ``chain`` lacks (the previous arm's) are no parameters of it."""
+        for suffix, param in self.get_parameters_by_prefix(joint_limits.PREFIX.rstrip('.')).items():
+            name = joint_limits.PREFIX + suffix
+            if param.value is None and joint_limits.split_name(name)[0] not in chain.joint_names:
+                self.undeclare_parameter(name)
 
     # ------------------------------------------------------------ joint_states
 
@@ -240,12 +347,64 @@ class PlannerNode(Node):
     # ------------------------------------------------------------ service
 
     def _serve(self, request, response):
+        token = cancellation.CancellationToken()
+        with self._requests:
+            if self._stopping:
+                token.cancel(CANCELLED_REQUEST)
+            self._running.add(token)
+        try:
+            return self._plan(request, response, token)
+        finally:
+            with self._requests:
+                self._running.discard(token)
+                self._answered += 1
+                self._requests.notify_all()
+
+    def requests_in_progress(self) -> int:
+        """How many requests are being served now (0 or 1: they are served one at a time)."""
+        with self._requests:
+            return len(self._running)
+
+    def requests_answered(self) -> int:
+        """How many requests were served since the node started."""
+        with self._requests:
+            return self._answered
+
+    def stop_serving(self, timeout: float = SHUTDOWN_GRACE) -> bool:
+        """Cancel the running plan and refuse new requests (CANCELLED, "node shutting down ...").
+
+        Returns once the running request's answer is handed to rclpy (its
+        callback returned and rclpy sent the response), True; False if that
+        did not happen within ``timeout`` seconds. Not undone: the node is
+        going away.
+        """
+        deadline = time.monotonic() + timeout
+        with self._requests:
+            self._stopping = True
+            for token in self._running:
+                token.cancel(CANCELLED_PLAN)
+            if not self._requests.wait_for(lambda: not self._running, timeout):
+                return False
+        # rclpy sends the response after the callback returned, and only then frees the callback group
+        while not self._service_group.can_execute(self._service):
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.002)
+        return True
+
+    def _plan(self, request, response, token: cancellation.CancellationToken):
         configuration = self.configuration()
         joint_state = self.latest_joint_state()
         try:
-            resolved = conv.resolve_request(request, configuration, joint_state)
-            result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost)
+            token.check()
+            with cancellation.scope(token):
+                resolved = conv.resolve_request(request, configuration, joint_state)
+                result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost)
             conv.fill_response(response, resolved, result)
+        except PlanningCancelled as exc:
+            conv.fill_error(response, exc)
+            self.get_logger().info(f'request cancelled: {exc}')
+            return response
         except PlanningError as exc:
             conv.fill_error(response, exc)
             self.get_logger().info(f'request refused ({exc.code}): {exc}')
@@ -275,13 +434,12 @@ class PlannerNode(Node):
             self._playback = None  # a new plan stops the previous playback
             # taken under the lock: no sample of the old playback is stamped after it
             start_ns = self.get_clock().now().nanoseconds
-            messages = conv.restamp(wrenches, start_ns)
             if mode == 'burst':
-                for msg in messages:
+                for msg in conv.restamp(wrenches, start_ns):
                     self._wrench_publisher.publish(msg)
                 return
             offsets = [conv.nanoseconds_of(w.header.stamp) for w in wrenches]
-            self._playback = _Playback(messages, offsets, start_ns)
+            self._playback = _Playback(list(wrenches), offsets, start_ns)  # each stamped when it is due
             self._playback_timer.reset()
         self._publish_due(from_tick=False)
         executor = self.executor
@@ -295,7 +453,8 @@ class PlannerNode(Node):
             if playback is not None:
                 elapsed = self.get_clock().now().nanoseconds - playback.start_ns
                 while playback.index < len(playback.messages) and playback.offsets_ns[playback.index] <= elapsed:
-                    self._wrench_publisher.publish(playback.messages[playback.index])
+                    self._wrench_publisher.publish(conv.restamp([playback.messages[playback.index]],
+                                                                playback.start_ns)[0])
                     playback.index += 1
                 if playback.index >= len(playback.messages):
                     self._playback = None
@@ -311,28 +470,97 @@ class PlannerNode(Node):
 
 
 def main(args=None) -> int:
-    """Console script ``planner_node``: spin the node until Ctrl-C / shutdown."""
-    rclpy.init(args=args)
+    """Console script ``planner_node``: serve until SIGINT / SIGTERM, then stop in order (module doc).
+
+    The node, not rclpy, handles both signals, so the context stays valid
+    while the node winds down (the answer to the cancelled request can still
+    be sent, rosout still works) and a second signal (``ros2 launch``
+    forwards Ctrl-C to a process that the terminal has already sent it to)
+    changes nothing. 0 after a signal or an external shutdown; 1 if the node
+    cannot start, the executor failed, or the running plan did not stop
+    within :data:`SHUTDOWN_GRACE` (then the process ends at once, without
+    waiting for it).
+    """
+    stop = threading.Event()
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        return _serve_until(stop)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _drain(node: PlannerNode) -> bool:
+    """Spin on (the executor's thread does) until no request was answered for SHUTDOWN_DRAIN s; False if one
+    taken meanwhile was still not answered after SHUTDOWN_GRACE s."""
+    deadline = time.monotonic() + SHUTDOWN_GRACE
+    answered = node.requests_answered()
+    while True:
+        time.sleep(SHUTDOWN_DRAIN)
+        if node.requests_answered() == answered and node.requests_in_progress() == 0:
+            return True
+        if not node.stop_serving(max(deadline - time.monotonic(), 0.0)):
+            return False
+        answered = node.requests_answered()
+
+
+def _serve_until(stop: threading.Event) -> int:
+    logger = get_logger(parameters.NODE_NAME)
     node = None
     executor = None
+    spinner = None
+    failure: list[BaseException] = []
+
+    def spin():
+        try:
+            executor.spin()
+        except ExternalShutdownException:
+            pass
+        except BaseException as exc:  # noqa: BLE001 - reported by the main thread
+            failure.append(exc)
+
     try:
+        started = time.monotonic()
+        if not stop.is_set() and warm_up() > 0.0:  # the first plan would load them: not cancellable
+            logger.info(f'compiled kernels loaded ({time.monotonic() - started:.2f} s)')
+        if stop.is_set():
+            return 0
         try:
             node = PlannerNode()
         except parameters.ConfigError as exc:
-            get_logger(parameters.NODE_NAME).error(f'cannot start: {exc}')
+            logger.error(f'cannot start: {exc}')
             return 1
+        logger = node.get_logger()
         executor = MultiThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spinner = threading.Thread(target=spin, name='executor', daemon=True)
+        spinner.start()
+        while not stop.wait(0.25) and spinner.is_alive():
+            pass
+        if not stop.is_set():  # the executor ended by itself: the context was shut down, or it failed
+            if failure:
+                exc = failure[0]
+                logger.error('executor failed: ' + ''.join(traceback.format_exception(exc)).rstrip())
+                return 1
+            return 0
+        logger.info('shutting down: stop serving, cancel the running plan')
+        if not node.stop_serving(SHUTDOWN_GRACE) or not _drain(node):
+            logger.error(f'the running plan did not stop within {SHUTDOWN_GRACE:g} s: exiting without answering it')
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(1)  # the plan's worker thread would keep the interpreter alive until the plan ends
+        return 0
     finally:
         if executor is not None:
             executor.shutdown()
+        if spinner is not None:
+            spinner.join(SHUTDOWN_GRACE)  # out of its wait set before the node goes (else: std::terminate)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
 
 
 if __name__ == '__main__':

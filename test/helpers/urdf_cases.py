@@ -4,6 +4,7 @@ from helpers.paths import CONFIG, TEST_ARM_URDF
 
 NASA = (CONFIG / "nasa_4dof.urdf").read_text()
 SPACE_ARM = (CONFIG / "space_arm_7dof.urdf").read_text()
+STATION_ARM = (CONFIG / "station_arm_7dof.urdf").read_text()
 TEST_ARM = TEST_ARM_URDF.read_text()
 # real URDFs carry point masses (a force-torque sensor: mass, zero tensor) and, on links no arm uses, tensors no
 # rigid body has (a 1e-6 kg antenna on a mobile base): the cover on link1 becomes a point mass, the mast's tensor
@@ -19,6 +20,7 @@ assert POINT_MASSES.count('izz="0"') == TEST_ARM.count('izz="0"') + 1 and "-3.5e
 CASES = {
     "nasa_4dof": (NASA, "base_link", "end_effector", "base_link", (0.0, 0.0, 0.0)),
     "space_arm_7dof": (SPACE_ARM, "base_link", "end_effector", "base_link", (0.0, 0.0, 0.15)),
+    "station_arm_7dof": (STATION_ARM, "base_link", "end_effector", "base_link", (0.0, 0.0, 0.675)),
     "test_arm": (TEST_ARM, "base_link", "tool0", "base_link", (0.03, -0.02, 0.08)),
     # the chain starts at the URDF's root: the fixed world_to_base joint is folded into j1's placement
     "test_arm_from_world": (TEST_ARM, "world", "tool0", "world", (0.0, 0.0, 0.05)),

@@ -35,6 +35,7 @@ from helpers.ros_rig import (
     assert_response_matches_plan,
     call,
     call_fresh,
+    compile_kernels,
     core_plan,
     make_request,
     stamps_ns,
@@ -269,9 +270,13 @@ def test_realtime_playback_is_paced_and_a_new_plan_stops_the_old(rig):
         c = planner.call(method='fixed', cost='force', duration=1.0, max_acceleration=10.0,
                          goal=(1.3, -0.3, 0.3))
         assert c.success, c.message
-        nc = len(c.base_wrench)
-        b_forces = {tuple(f) for f in wrench_arrays(b.base_wrench)[1]}
-        c_forces = {tuple(f) for f in wrench_arrays(c.base_wrench)[1]}
+        # The samples are told apart by their force; both plans start and end at rest with q̈ = 0, where the
+        # force is exactly zero in either: those samples are left out.
+        rest = (0.0, 0.0, 0.0)
+        c_moving = np.array([tuple(f) != rest for f in wrench_arrays(c.base_wrench)[1]])
+        nc = int(c_moving.sum())
+        b_forces = {tuple(f) for f in wrench_arrays(b.base_wrench)[1]} - {rest}
+        c_forces = {tuple(f) for f in wrench_arrays(c.base_wrench)[1]} - {rest}
         assert not (b_forces & c_forces)
 
         def c_complete():
@@ -281,14 +286,15 @@ def test_realtime_playback_is_paced_and_a_new_plan_stops_the_old(rig):
 
         msgs = wait_for(c_complete, timeout=10, what='the second playback')
         time.sleep(0.3)
-        msgs = received()[count:]
+        msgs = [(t, m) for t, m in received()[count:] if (m.wrench.force.x, m.wrench.force.y, m.wrench.force.z) != rest]
         kinds = ['b' if (m.wrench.force.x, m.wrench.force.y, m.wrench.force.z) in b_forces else 'c'
                  for _, m in msgs]
         b_stamps = stamps_ns([m for (_, m), k in zip(msgs, kinds) if k == 'b'])
         assert 0 < len(b_stamps) < len(b.base_wrench), 'the first playback was cut short'
         assert kinds.count('c') == nc
         c_stamps = stamps_ns([m for (_, m), k in zip(msgs, kinds) if k == 'c'])
-        np.testing.assert_array_equal(c_stamps - c_stamps[0], times_ns(c.trajectory))
+        c_times = times_ns(c.trajectory)[c_moving]
+        np.testing.assert_array_equal(c_stamps - c_stamps[0], c_times - c_times[0])
         # The old playback stopped when the new plan started: no old sample is stamped after it.
         assert b_stamps.max() <= c_stamps[0], 'a sample of the old plan after the new one started'
         # ... and at about 0.5 s of its 2 s (plus the second plan's planning time).
@@ -444,7 +450,18 @@ def test_goal_at_the_report_start_point_is_planned_by_every_method(planner, para
     plan, baseline = core_plan(params, goal=fields['goal'], method=method, time_step=fields['time_step'] or None)
     assert_response_matches_plan(response, plan, baseline)
     assert response.peak_force < 1e-6
-    assert 'bounded' in response.message
+    assert 'is not reached' not in response.message  # the bound is the parameter's, not the request's
+
+
+@pytest.mark.parametrize('given', [False, True], ids=['default_bound', 'requested_bound'])
+def test_an_unreached_acceleration_bound_is_remarked_on_only_when_the_request_gave_it(planner, params, given):
+    """A 3 s motion peaks at 1.005 m/s^2 (the grid bounds the cycloid's c); the bound is 2 m/s^2 either way."""
+    response = planner.call(method='fixed', cost='force', duration=3.0,
+                            max_acceleration=params['max_acceleration'] if given else 0.0)
+    assert response.success, response.message
+    assert ('max_acceleration 2 m/s^2 is not reached: the cycloid peaks at |s̈| = 1.00494 m/s^2'
+            in response.message) is given, response.message
+    assert 'bounded' in response.message if given else 'bounded' not in response.message
 
 
 @pytest.mark.parametrize('method', ['global', 'local', 'report', 'fixed', 'pinv'])
@@ -551,6 +568,7 @@ def test_concurrent_requests_from_several_clients(rig, planner, params, srv):
 
 
 def test_console_script_serves_and_stops_cleanly_on_sigint(rig, srv):
+    compile_kernels()
     script = Path(sys.executable).with_name('planner_node')
     command = [str(script)] if script.exists() else [sys.executable, '-m', 'base_reaction_planner.ros.node']
     namespace = unique_namespace('brp_proc')
@@ -577,3 +595,9 @@ def test_console_script_serves_and_stops_cleanly_on_sigint(rig, srv):
         if child.poll() is None:
             child.kill()
             child.communicate(timeout=10)
+
+
+def test_the_node_loads_the_compiled_kernels_in_the_background(planner):
+    """Started by the node when it starts (core.warm_up); serving does not wait for it."""
+    assert planner.node.kernels_loaded(timeout=60.0)
+    assert planner.call(method='fixed', cost='force').success

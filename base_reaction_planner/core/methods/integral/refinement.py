@@ -42,6 +42,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from base_reaction_planner.core import cancellation
 from base_reaction_planner.core.cost import CostWeights, Objective
 from base_reaction_planner.core.errors import JointLimitViolation, PlanningError
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
@@ -305,6 +306,7 @@ def optimise(problem: PlanningProblem, weights: CostWeights,
     regularisation = 0.0
     held = 0.0
     while True:
+        cancellation.check()
         nlp = _level_problem(problem, weights, grid, grid_index, guess, None, regularisation, bounds)
         red = nlp.sens.red
         if not levels:  # ε from J of the fixed motion (q_r held), the same on every level

@@ -33,6 +33,15 @@ def _end_speed_reaching(target: np.ndarray, slope: float, acceleration: np.ndarr
     return 2.0 * target / (slope + np.sqrt(slope * slope + 2.0 * np.abs(target) / acceleration))
 
 
+def moved_inside(lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The limits moved in by :data:`INSIDE` (infinite ones untouched); speeds and accelerations as magnitudes."""
+    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    lower = lower + np.where(np.isfinite(lower), INSIDE * np.maximum(1.0, np.abs(lower)), 0.0)
+    upper = upper - np.where(np.isfinite(upper), INSIDE * np.maximum(1.0, np.abs(upper)), 0.0)
+    return lower, upper, np.abs(velocity) * (1.0 - INSIDE), np.abs(acceleration) * (1.0 - INSIDE)
+
+
 def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brake: float, brake_length: float,
                         lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
                         ) -> tuple[np.ndarray, np.ndarray]:
@@ -40,13 +49,11 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
 
     ``q0``, ``qd0``: q_r and q̇_r at the step start; ``time_to_brake`` = t_b − t₁ ≥ 0 [s];
     ``brake_length`` = L [s]. Where the limits leave no interval (a joint already past
-    what it can undo), one value between the conflicting bounds is returned (lo = hi): the step
-    does what it can, and the finished plan's limit check has the last word.
+    what it can undo), one value between the conflicting bounds, within ±a, is returned (lo = hi): the step
+    does what it can without breaking the acceleration limit, and the finished plan's limit check has the
+    last word.
     """
-    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    lower = lower + np.where(np.isfinite(lower), INSIDE * np.maximum(1.0, np.abs(lower)), 0.0)
-    upper = upper - np.where(np.isfinite(upper), INSIDE * np.maximum(1.0, np.abs(upper)), 0.0)
-    velocity, acceleration = np.abs(velocity) * (1.0 - INSIDE), np.abs(acceleration) * (1.0 - INSIDE)
+    lower, upper, velocity, acceleration = moved_inside(lower, upper, velocity, acceleration)
     room = brake_length / 1.5 + max(time_to_brake, 0.0)  # [s] of braking at a the end speed may need
     with np.errstate(invalid="ignore"):  # no acceleration limit and no room (local_brake_time 0): no bound
         speed = np.minimum(velocity, np.where(np.isinf(acceleration), np.inf, acceleration * room))
@@ -64,4 +71,5 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
             lo = np.where(limited, np.maximum(lo, edge), lo)
     empty = lo > hi  # both bounds finite there
     middle = np.where(empty, 0.5 * (np.where(empty, lo, 0.0) + np.where(empty, hi, 0.0)), 0.0)
+    middle = np.clip(middle, -acceleration, acceleration)  # the joint's own limit first: the others are derived
     return np.where(empty, middle, lo), np.where(empty, middle, hi)
