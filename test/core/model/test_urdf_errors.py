@@ -142,9 +142,7 @@ def test_two_root_links():
 @pytest.mark.parametrize("old, new, words", [
     ('<mass value="4"/>', '<mass value="-4"/>', ["URDF link 'link1'", "negative mass -4"]),
     ('ixx="0.05" ixy="0.002" ixz="-0.001" iyy="0.04"', 'ixx="0.05" ixy="0.002" ixz="-0.001" iyy="-0.04"',
-     ["URDF link 'link1'", "not positive definite"]),
-    ('ixx="0.006" ixy="-0.0005" ixz="0.0003" iyy="0.008" iyz="0.0004" izz="0.005"',
-     'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"', ["URDF link 'cover1'", "not positive definite"]),
+     ["URDF link 'link1'", "not positive semi-definite"]),
     ('<mass value="4"/>', '<mass value="four"/>', ["URDF link 'link1'", "value='four'", "not 1 number"]),
     ('<mass value="4"/>', '<mass value="nan"/>', ["URDF link 'link1'", "finite"]),
     ('<mass value="4"/>', '', ["URDF link 'link1'", "needs <mass> and <inertia>"]),
@@ -167,7 +165,7 @@ def test_two_root_links():
     ('<link name="link2"/>', '<link/>', ["<link> without a name"]),
     ('<inertial>\n      <origin xyz="0.02 -0.03 0.1"', '<inertial><origin/></inertial><inertial>\n      <origin xyz="0.02 -0.03 0.1"',
      ["URDF link 'link1'", "more than one <inertial>"]),
-], ids=["negative_mass", "indefinite_inertia", "zero_inertia_with_mass", "mass_not_a_number", "mass_nan",
+], ids=["negative_mass", "indefinite_inertia", "mass_not_a_number", "mass_nan",
         "inertial_without_mass", "inertia_attribute_missing", "origin_two_numbers", "zero_axis",
         "revolute_without_limit", "prismatic_without_limit", "limit_without_velocity", "lower_above_upper",
         "negative_velocity", "child_not_a_link", "no_parent", "duplicate_link", "duplicate_joint",
@@ -190,3 +188,13 @@ def test_a_massless_body_with_an_indefinite_inertia_is_refused():
     xml = _edit('ixx="0.05" ixy="0.002" ixz="-0.001" iyy="0.04"', 'ixx="0.05" ixy="0.002" ixz="-0.001" iyy="-0.04"', xml)
     message = _chain_error(xml)
     assert "URDF link 'link1'" in message and "positive semi-definite" in message
+
+
+def test_an_unphysical_inertia_is_an_error_of_the_chains_that_take_its_link():
+    """The mast's indefinite tensor (helpers.urdf_cases.POINT_MASSES) hangs off the base of the arm's chain, so
+    that chain loads; a chain through the mast takes it and is refused, naming the link and its moments."""
+    from helpers.urdf_cases import POINT_MASSES
+
+    assert chain_from_urdf(POINT_MASSES, "base_link", "tool0").dof == 4
+    message = _chain_error(POINT_MASSES, "base_link", "mast")
+    assert "URDF link 'mast'" in message and "not positive semi-definite" in message and "-3.5e-08" in message

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from base_reaction_planner.core.methods.stepwise import step_limits
 from base_reaction_planner.core.model import compiled as base
 from base_reaction_planner.core.model import compiled_resolver as kernels
 
@@ -483,6 +484,7 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
                         lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
                         ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`.step_limits.acceleration_bounds` compiled (one step of ``local`` costs it once)."""
+    lower, upper, velocity, acceleration = step_limits.moved_inside(lower, upper, velocity, acceleration)
     lo, hi = np.empty(q0.shape[0]), np.empty(q0.shape[0])
     f = np.ascontiguousarray
     _compiled()[2](f(q0, dtype=float), f(qd0, dtype=float), float(dt), float(time_to_brake), float(brake_length),

@@ -53,6 +53,22 @@ from base_reaction_planner.core.plan import (
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.redundancy import Resolver
 
+LONG_STEP = 0.05
+"""A step longer than this fraction of the motion is checked against :data:`PREDICTOR_REACH` (shorter ones
+move the joints far less, and the check would cost a Jacobian per step)."""
+
+PREDICTOR_REACH = 0.2
+"""[rad | m]: eq. (26)'s first-order step from q₀ is trusted up to this on every joint; a longer step (a
+``time_step`` of the order of the motion, or longer) predicts from the path followed with q_r held instead."""
+
+
+def _held_end(problem: PlanningProblem, path, resolver: Resolver, t0: float, t1: float, q0: np.ndarray) -> np.ndarray:
+    """q at t₁ with q_r held at q₀'s, continued along the path from q₀ (on q₀'s IK branch)."""
+    count = max(2, int(np.ceil((t1 - t0) / problem.sample_spacing)) + 1)
+    t = np.linspace(t0, t1, count)
+    red = list(resolver.split.redundant)
+    return resolver.track(t, path.evaluate(t)[0], np.tile(q0[red], (count, 1)), q0)[-1]
+
 
 class StepProblem:
     """B(C) at the end of one step, for a batch of candidate coefficient matrices.
@@ -70,6 +86,7 @@ class StepProblem:
         self.red = list(resolver.split.redundant)
         self.non = list(resolver.split.nonredundant)
         self.q0 = q0
+        self.problem, self.path, self.t0 = problem, path, t0
         r1, v1, a1 = path.evaluate(t1) if end is None else end
         self.r1, self.v1, self.a1 = np.ravel(r1), np.ravel(v1), np.ravel(a1)
         self.big_f, self.f, self.fdot = shape_at(float(t1 - t0), int(degree))
@@ -79,8 +96,9 @@ class StepProblem:
         self.compiled = compiled_search.enabled(resolver.dim) if compiled is None else compiled
 
     @cached_property
-    def _predictor(self) -> tuple[np.ndarray, np.ndarray]:
-        """(J_n⁻¹ Δr, −J_n⁻¹ J_r) at q₀ of eq. (26) (the compiled optimisers compute their own)."""
+    def _predictor(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(J_n⁻¹ Δr, −J_n⁻¹ J_r, base) of eq. (26) at base = q₀; a step whose J_n⁻¹ Δr exceeds
+        :data:`PREDICTOR_REACH` predicts from the end of the motion with q_r held instead (Δr = 0 there)."""
         if compiled_resolver.enabled(self.resolver.dim, self.q0):
             frames, jacs = compiled_resolver.frames_and_jacobian(self.chain, self.q0[None])
             jac = jacs[0]
@@ -88,17 +106,33 @@ class StepProblem:
             frames = chain_motion(self.chain, self.q0)
             jac = self.resolver.jacobian(frames)[0]
         jn_inv = np.linalg.inv(jac[:, self.non])
-        return jn_inv @ self.resolver.task.error(self.r1, frames)[0], -jn_inv @ jac[:, self.red]
+        dr = jn_inv @ self.resolver.task.error(self.r1, frames)[0]
+        if np.max(np.abs(dr)) <= PREDICTOR_REACH:
+            return dr, -jn_inv @ jac[:, self.red], self.q0
+        held = _held_end(self.problem, self.path, self.resolver, self.t0, self.t1, self.q0)
+        jac = self.resolver.jacobian(chain_motion(self.chain, held))[0]
+        return np.zeros(len(self.non)), -np.linalg.inv(jac[:, self.non]) @ jac[:, self.red], held
 
     @property
     def dr(self) -> np.ndarray:
-        """J_n⁻¹ Δr of eq. (26) at q₀."""
+        """J_n⁻¹ Δr of eq. (26) at the predictor's base."""
         return self._predictor[0]
 
     @property
     def null(self) -> np.ndarray:
-        """−J_n⁻¹ J_r of eq. (26) at q₀."""
+        """−J_n⁻¹ J_r of eq. (26) at the predictor's base."""
         return self._predictor[1]
+
+    @property
+    def base(self) -> np.ndarray:
+        """Where eq. (26)'s predictor starts: q₀, or the held motion's end for a long step."""
+        return self._predictor[2]
+
+    @property
+    def long(self) -> bool:
+        """Whether the predictor starts from the held motion's end (the compiled optimisers, which predict
+        from q₀, do not serve such a step)."""
+        return self.base is not self.q0
 
     def _motion(self, coefficients: np.ndarray):
         """(q, q̇, q̈, dynamics) at t₁ for C of shape (B, r, k+1): IK from the predictor of eq. (26), eqs. (19)–(20),
@@ -107,7 +141,7 @@ class StepProblem:
         dqr = c @ self.big_f
         qdr = c @ self.f
         qddr = c @ self.fdot
-        guess = self.q0[self.non] + self.dr + dqr @ self.null.T
+        guess = self.base[self.non] + self.dr + dqr @ self.null.T
         n = c.shape[0]
         q, qd, qdd, _, dynamics = self.resolver.complete_motion(
             np.full(n, self.t1), np.tile(self.r1, (n, 1)), np.tile(self.v1, (n, 1)), np.tile(self.a1, (n, 1)),
@@ -252,7 +286,7 @@ def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options
     within ``bounds`` if given (Hooke–Jeeves: B at the point projected onto them)."""
     if x0.size == 0:
         return x0
-    if step.compiled:
+    if step.compiled and not (step.t1 - step.t0 > LONG_STEP * step.problem.duration and step.long):
         if solver == "newton":
             x = compiled_search.newton(step, build, x0, bounds=bounds)
         else:
@@ -282,8 +316,12 @@ def _sample(problem: PlanningProblem, path: StraightLinePath | PosePath, resolve
     r, v, a = path.evaluate(t)
     non = list(resolver.split.nonredundant)
     guess = np.column_stack([np.interp(t, knot_t, knot_q[:, j]) for j in non])
-    q, qd, qdd, frames, dynamics = resolver.complete_motion(t, r, v, a, qr, qdr, qddr, guess)
-    if np.max(np.abs(q[:, non] - guess)) > 0.1:  # Newton left the branch of the knots: continue from q₀
+    try:
+        q, qd, qdd, frames, dynamics = resolver.complete_motion(t, r, v, a, qr, qdr, qddr, guess)
+        left = np.max(np.abs(q[:, non] - guess)) > 0.1  # Newton left the branch of the knots
+    except PlanningError:  # or found nothing from them (knots far apart: a time_step as long as the motion)
+        left = True
+    if left:  # continue from q₀
         q = resolver.track(t, r, qr, problem.start_positions)
         qd, qdd, frames, dynamics = resolver.motion(q, v, a, qdr, qddr)
     return t, q, qd, qdd, frames, dynamics, r
@@ -492,6 +530,10 @@ def plan_stepwise(problem: PlanningProblem, objective: Objective, method: str) -
         steps_q = tuple(s for s in steps_q if min(abs(s.time - t_j) for t_j in jump_times) > 1e-9)  # q̇ continuous
     else:
         notes.append(f"velocity-continuous; braking phase from t = {brake_start:.4g} s brings the arm to rest at T")
+        if brake_start <= 0.0:
+            notes.append(f"time_step {problem.settings.time_step:g} s leaves no optimisation step before the braking "
+                         f"phase (T = {problem.duration:g} s, local_brake_time {problem.settings.local_brake_time:g} "
+                         "s): the redundant joints stay still, the fixed method's motion")
         if steps_q:
             notes.append(_acceleration_step_note(steps_q))
     return assemble(problem, method, objective, JointMotion(t, qs, qd, qdd), started, evaluations=steps.evaluations,
