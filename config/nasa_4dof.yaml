@@ -56,6 +56,7 @@ base_reaction_planner:
     shape_degree: 1                              # f = [1, t], eq. (42)
     ik_tolerance: 1.0e-10                        # [m]
     max_condition: 1.0e+8
+    near_singular_condition: 100.0               # cond(J_n) beyond which an unresolved plan is singular_path
     local_brake_time: 0.5                        # [s]
     step_solver: newton                          # newton | hooke_jeeves (local method)
     report_step_solver: hooke_jeeves             # hooke_jeeves (as the report) | newton

@@ -25,8 +25,8 @@ _warm = False
 
 
 def warm_up() -> float:
-    """Plan the report's example once with every method (steps of 0.5 s, one refinement level, a small
-    Hooke–Jeeves budget); the seconds it took. Once per process (later calls return 0 at once), and 0 when
+    """Plan the report's example once with every method (steps of 0.1 s, short enough for the compiled step
+    optimisers; one refinement level; a small Hooke–Jeeves budget); the seconds it took. Once per process (later calls return 0 at once), and 0 when
     the kernels are off (no Numba, or switched off)."""
     global _warm
     if not compiled.enabled():
@@ -41,7 +41,7 @@ def warm_up() -> float:
 
 def _plan_every_method() -> float:
     started = time.perf_counter()
-    settings = PlannerSettings(time_step=0.5, global_max_intervals=8, hooke_jeeves=HookeJeevesOptions(max_evaluations=40))
+    settings = PlannerSettings(time_step=0.1, global_max_intervals=8, hooke_jeeves=HookeJeevesOptions(max_evaluations=40))
     problem = PlanningProblem(ref.nasa_4dof(), ref.START_POSITIONS, ref.GOAL_POINT, ref.DURATION, ref.MAX_ACCELERATION,
                               settings=settings)
     for method in METHODS:

@@ -228,7 +228,7 @@ BAD_URDFS = [
     ("floating", ARM_URDF.replace('name="elbow_pitch_joint" type="revolute"', 'name="elbow_pitch_joint" type="floating"'),
      ["'elbow_pitch_joint' is floating"]),
     ("negative_mass", ARM_URDF.replace('<mass value="24"/>', '<mass value="-24"/>', 1), ["URDF link 'boom_1'", "negative mass"]),
-    ("indefinite_inertia", ARM_URDF.replace('izz="0.24"', 'izz="-0.24"', 1), ["boom_1", "not positive definite"]),
+    ("indefinite_inertia", ARM_URDF.replace('izz="0.24"', 'izz="-0.24"', 1), ["boom_1", "not positive semi-definite"]),
     ("revolute_without_limit",
      ARM_URDF.replace('<limit lower="-2.618" upper="2.618" velocity="0.5" effort="250"/>', ''),
      ["'elbow_pitch_joint'", "needs a <limit>"]),
