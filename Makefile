@@ -11,7 +11,7 @@
 #   make bench   benchmarks/targets.py (the speed targets), run.py, service_call.py, space_arm.py,
 #                timing.py, service_load.py, cancellation.py
 #   make scaling benchmarks/scaling.py: planning time against duration and joints (out/scaling.md)
-#   make corpus  every method, cost and timing on the third-party arms: docs-pending/corpus.md
+#   make corpus  every method, cost and timing on the third-party arms: docs/corpus.md
 #   make mutate  mutation testing of core/ (mutmut; slow, not in CI)
 #   make lock    regenerate constraints.txt from requirements*.txt
 #   make clean   remove .venv, build/ and caches
@@ -145,7 +145,7 @@ scaling: $(STAMP_PKG)
 	$(VPY) benchmarks/scaling.py
 
 # Every method, cost and timing on the third-party arms (test/data/corpus): prints the table and writes
-# docs-pending/corpus.md. Long (an hour or more on a loaded 2-core machine); not part of make bench.
+# docs/corpus.md. Long (an hour or more on a loaded 2-core machine); not part of make bench.
 corpus: $(STAMP_PKG)
 	$(VPY) benchmarks/corpus.py
 

@@ -193,7 +193,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--arms", default=",".join((*corpus.ARMS, "seven_dof")), help="comma-separated arm names")
     parser.add_argument("--timings", default="cycloid,optimal")
-    parser.add_argument("--out", default=str(ROOT / "docs-pending" / "corpus.md"), help="Markdown table ('': none)")
+    parser.add_argument("--out", default=str(ROOT / "docs" / "corpus.md"), help="Markdown table ('': none)")
     parser.add_argument("--jsonl", default="", help="also write one JSON line per plan here")
     parser.add_argument("--commands", action="store_true",
                         help="print the base-reaction-plan command line of each URDF arm and stop")

@@ -17,12 +17,13 @@ from base_reaction_planner.parameters.robot_model import build_chain
 from base_reaction_planner.parameters.schema import NODE_NAME, SPECS, ConfigError, defaults
 
 
-def _flatten(tree: dict, prefix: str = "") -> dict:
+def flatten_tree(tree: dict, prefix: str = "") -> dict:
+    """A params file's nested mapping as dotted parameter names (``{"a": {"b": 1}}`` → ``{"a.b": 1}``)."""
     out = {}
     for key, value in tree.items():
         name = f"{prefix}{key}"
         if isinstance(value, dict):
-            out.update(_flatten(value, name + "."))
+            out.update(flatten_tree(value, name + "."))
         else:
             out[name] = value
     return out
@@ -105,7 +106,7 @@ def read_params_file(path, node_name: str = NODE_NAME, overrides: dict | None = 
     if not isinstance(section, dict) or not isinstance(section.get("ros__parameters"), dict):
         raise ConfigError(f"config {path}: expected '{node_name}: ros__parameters: ...' at the top")
     params = defaults()
-    for name, value in _flatten(section["ros__parameters"]).items():
+    for name, value in flatten_tree(section["ros__parameters"]).items():
         try:
             params[name] = check_value(name, value)
         except ConfigError as exc:

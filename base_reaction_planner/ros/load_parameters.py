@@ -39,22 +39,13 @@ from pathlib import Path
 
 from base_reaction_planner import parameters
 from base_reaction_planner.core.model import joint_limits
+from base_reaction_planner.parameters.params_file import flatten_tree
 
 PROG = 'load_parameters'
 
 
 class UsageError(Exception):
     """A bad argument or file (exit status 2)."""
-
-
-def _flatten(tree: dict, prefix: str = '') -> dict:
-    out = {}
-    for key, value in tree.items():
-        if isinstance(value, dict):
-            out.update(_flatten(value, f'{prefix}{key}.'))
-        else:
-            out[f'{prefix}{key}'] = value
-    return out
 
 
 def section_keys(node: str) -> list[str]:
@@ -82,7 +73,7 @@ def file_values(path: Path, node: str) -> dict:
             continue
         if not isinstance(section, dict) or not isinstance(section.get('ros__parameters'), dict):
             raise UsageError(f"{path}: section {key!r} has no 'ros__parameters' mapping")
-        values.update(_flatten(section['ros__parameters']))
+        values.update(flatten_tree(section['ros__parameters']))
         found = True
     if not found:
         raise UsageError(f"{path} has no parameters for {node} (keys: {', '.join(map(str, tree))}; "

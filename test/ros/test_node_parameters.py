@@ -17,6 +17,7 @@ import yaml
 
 from base_reaction_planner import parameters
 from base_reaction_planner.core import planner as core_planner
+from base_reaction_planner.parameters.params_file import flatten_tree
 from helpers.ros_rig import (
     PARAMS_FILE,
     TIMEOUT,
@@ -43,21 +44,11 @@ def _load(text):
     return yaml.load(text, Loader=_RosLoader)
 
 
-def _flatten(tree, prefix=''):
-    out = {}
-    for key, value in tree.items():
-        if isinstance(value, dict):
-            out.update(_flatten(value, f'{prefix}{key}.'))
-        else:
-            out[f'{prefix}{key}'] = value
-    return out
-
-
 @pytest.fixture(scope='module')
 def file_values():
     tree = _load(PARAMS_FILE.read_text())
     assert list(tree) == [NODE], 'the file keys its parameters by the node name'
-    return _flatten(tree[NODE]['ros__parameters'])
+    return flatten_tree(tree[NODE]['ros__parameters'])
 
 
 def _write_params(tmp_path: Path, edit) -> Path:
