@@ -9,7 +9,11 @@ JSON (:func:`plan_to_dict`, :func:`write_json`): one object ::
      "task", "goal_orientation", "max_angular_acceleration",
      "method", "cost", "timing", "summary": {...},
      "executable", "notes", "weights": {"force", "moment"},
-     "jumps": [{"t", "velocity_before", "velocity_after", "impulse_force", "impulse_moment"}, ...]}
+     "jumps": [{"t", "velocity_before", "velocity_after", "impulse_force", "impulse_moment"}, ...],
+     "momentum": [{"t", "linear": [x, y, z], "angular": [x, y, z]}, ...],
+     "free_floating": null or {"base_position", "base_orientation", "tool_position", "line_deviation" (per sample),
+                               "attitude_change", "attitude_axis", "position_drift", "max_line_deviation",
+                               "goal_miss", "base": {"mass", "center_of_mass", "inertia"}}}
 
 All values are plain floats, ints, strings, bools or lists of them; a
 non-finite number (which a valid plan never contains) is written as
@@ -17,7 +21,11 @@ non-finite number (which a valid plan never contains) is written as
 torque = base moment N0 about the base origin [N m], impulses [N s] and
 [N m s], positions [rad | m]. ``goal_orientation`` is the tool frame's goal
 (x, y, z, w) in the base frame for task ``pose`` (the start's when it is
-held), ``null`` for task ``position``.
+held), ``null`` for task ``position``. ``momentum`` is the arm's, base held:
+linear [N s] and angular about the base origin [N m s], base axes.
+``free_floating`` (with a base body) is what the base and the tool do if the
+base floats free with zero momentum: positions [m] and orientations (x, y,
+z, w) in the inertial frame, which is the base frame at t = 0.
 
 CSV (:func:`write_csv`): one header row, then one row per output sample.
 Columns, in this order (``<j>`` = each joint name, base outwards; units in
@@ -30,11 +38,20 @@ brackets, [rad] for revolute and [m] for prismatic joints)::
     F0_x[N], F0_y[N], F0_z[N]              base force (arm on base)
     N0_x[N m], N0_y[N m], N0_z[N m]        base moment about the base origin
     |F0|[N], |N0|[N m]
+    P_x[N s], P_y[N s], P_z[N s]           the arm's linear momentum, base held
+    L_x[N m s], L_y[N m s], L_z[N m s]     its angular momentum about the base origin
+    |P|[N s], |L|[N m s]
 
 and for task ``pose`` four more pairs, the tool frame's orientation reached
 and commanded as unit quaternions (x, y, z, w; w ≥ 0) in the base frame::
 
     ee_qx, ee_qy, ee_qz, ee_qw, target_qx, target_qy, target_qz, target_qw
+
+and with a free-floating prediction, the base's pose and the tool point in the
+inertial frame (the base frame at t = 0)::
+
+    base_x[m], base_y[m], base_z[m], base_qx, base_qy, base_qz, base_qw,
+    tool_x[m], tool_y[m], tool_z[m]
 
 Numbers are written with ``repr`` (shortest round-trip form), so reading
 them back with ``float`` gives the plan's values exactly.
@@ -52,7 +69,7 @@ import numpy as np
 from base_reaction_planner.core.model.kinematics import end_effector_pose
 from base_reaction_planner.core.model.rotations import matrix_quaternion
 
-__all__ = ["plan_to_dict", "write_json", "write_csv", "csv_header"]
+__all__ = ["plan_to_dict", "free_floating_to_dict", "write_json", "write_csv", "csv_header"]
 
 
 def _plain(value):
@@ -77,8 +94,27 @@ def _vec(row) -> list[float]:
     return _plain(np.asarray(row, dtype=float))
 
 
-def plan_to_dict(plan) -> dict:
-    """The plan as a JSON-serialisable dict (shape in the module docstring)."""
+def free_floating_to_dict(motion, base) -> dict:
+    """A :class:`~base_reaction_planner.core.spacecraft.free_floating.FreeFloatingMotion` as JSON-ready values."""
+    angle, axis = motion.attitude_change
+    return {
+        "base_position": _plain(motion.base_position),
+        "base_orientation": _plain(matrix_quaternion(motion.base_rotation)),
+        "tool_position": _plain(motion.tool_position),
+        "line_deviation": _plain(motion.line_deviation),
+        "attitude_change": _plain(angle),
+        "attitude_axis": _vec(axis),
+        "position_drift": _plain(motion.position_drift),
+        "max_line_deviation": _plain(motion.max_line_deviation),
+        "goal_miss": _plain(motion.goal_miss),
+        "base": {"mass": _plain(base.mass), "center_of_mass": _vec(base.center_of_mass),
+                 "inertia": _plain(base.inertia)},
+    }
+
+
+def plan_to_dict(plan, free_floating=None, base=None) -> dict:
+    """The plan as a JSON-serialisable dict (shape in the module docstring); ``free_floating`` (with its
+    ``base`` body): the free-floating prediction, if made."""
     problem = plan.problem
     t = np.asarray(plan.time, dtype=float)
     points = [
@@ -115,13 +151,16 @@ def plan_to_dict(plan) -> dict:
         "notes": [str(n) for n in plan.notes],
         "weights": {"force": _plain(plan.weights.force), "moment": _plain(plan.weights.moment)},
         "jumps": jumps,
+        "momentum": [{"t": _plain(t[k]), "linear": _vec(plan.linear_momentum[k]),
+                      "angular": _vec(plan.angular_momentum[k])} for k in range(t.size)],
+        "free_floating": None if free_floating is None else free_floating_to_dict(free_floating, base),
     }
 
 
-def write_json(plan, path) -> Path:
+def write_json(plan, path, free_floating=None, base=None) -> Path:
     """Write :func:`plan_to_dict` of ``plan`` to ``path`` (strict JSON, no NaN); returns the path."""
     path = Path(path)
-    text = json.dumps(plan_to_dict(plan), indent=1, allow_nan=False)
+    text = json.dumps(plan_to_dict(plan, free_floating, base), indent=1, allow_nan=False)
     path.write_text(text + "\n")
     return path
 
@@ -131,7 +170,7 @@ def _joint_units(plan) -> list[str]:
     return ["rad" if r else "m" for r in revolute]
 
 
-def csv_header(plan) -> list[str]:
+def csv_header(plan, free_floating: bool = False) -> list[str]:
     """The CSV column names, units in brackets (see the module docstring)."""
     names, units = plan.joint_names, _joint_units(plan)
     header = ["t[s]"]
@@ -143,8 +182,11 @@ def csv_header(plan) -> list[str]:
     header += [f"F0_{a}[N]" for a in "xyz"]
     header += [f"N0_{a}[N m]" for a in "xyz"]
     header += ["|F0|[N]", "|N0|[N m]"]
+    header += [f"P_{a}[N s]" for a in "xyz"] + [f"L_{a}[N m s]" for a in "xyz"] + ["|P|[N s]", "|L|[N m s]"]
     if plan.problem.task == "pose":
         header += [f"{who}_q{a}" for who in ("ee", "target") for a in "xyzw"]
+    if free_floating:
+        header += [f"base_{a}[m]" for a in "xyz"] + [f"base_q{a}" for a in "xyzw"] + [f"tool_{a}[m]" for a in "xyz"]
     return header
 
 
@@ -157,22 +199,28 @@ def _orientations(plan) -> list[np.ndarray]:
     return [matrix_quaternion(reached), matrix_quaternion(commanded)]
 
 
-def write_csv(plan, path) -> Path:
+def write_csv(plan, path, free_floating=None) -> Path:
     """Write one row per output sample (columns in the module docstring); returns the path."""
     path = Path(path)
     force = np.asarray(plan.base_force, dtype=float)
     moment = np.asarray(plan.base_moment, dtype=float)
+    floating = [] if free_floating is None else [free_floating.base_position,
+                                                 matrix_quaternion(free_floating.base_rotation),
+                                                 free_floating.tool_position]
     table = np.column_stack([
         np.asarray(plan.time, dtype=float),
         plan.positions, plan.velocities, plan.accelerations,
         plan.ee_position, plan.ee_target,
         force, moment,
         np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1),
+        plan.linear_momentum, plan.angular_momentum,
+        np.linalg.norm(plan.linear_momentum, axis=1), np.linalg.norm(plan.angular_momentum, axis=1),
         *_orientations(plan),
+        *floating,
     ])
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(csv_header(plan))
+        writer.writerow(csv_header(plan, free_floating is not None))
         for row in table:
             writer.writerow([repr(float(x)) for x in row])
     return path

@@ -33,9 +33,12 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from base_reaction_planner.core.model.rotations import rotation_vector
+
 __all__ = [
     "BASELINE_METHODS", "DEFAULT_FOOTNOTE", "comparison_figure", "figure4", "figure5", "figure6", "figure7",
-    "figure8", "figure9", "timing_figure", "write_figures", "write_timing_figures",
+    "figure8", "figure9", "free_floating_figure", "momentum_figure", "timing_figure", "write_figures",
+    "write_free_floating_figures", "write_timing_figures",
 ]
 
 BASELINE_METHODS = ("fixed", "pinv")
@@ -281,6 +284,51 @@ def comparison_figure(plans_by_method: dict, case: str, footnote: str = DEFAULT_
     return fig
 
 
+def _time_panels(curves: dict, labels: tuple[str, ...], title: str, footnote: str) -> Figure:
+    """One panel per label; ``curves`` maps each method to (t, (values of panel 1, panel 2, ...))."""
+    fig = Figure(figsize=(_SIZE[0], 3.7 * len(labels)), dpi=_DPI)
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(len(labels), 1, sharex=True))
+    duration = 0.0
+    for method, (time, panels) in curves.items():
+        style = dict(BASELINE_STYLES.get(method, {"linewidth": 1.8}))
+        style["color"] = METHOD_COLORS.get(method, style.get("color"))
+        for ax, values in zip(axes, panels):
+            ax.plot(time, values, label=method, **style)
+        duration = max(duration, float(time[-1]))
+    for ax, label in zip(axes, labels):
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+        ax.set_ylim(bottom=0.0)
+        ax.set_xlim(-0.01 * duration, 1.01 * duration)
+    axes[-1].set_xlabel("time t [s]")
+    axes[0].set_title(title)
+    _legend(axes[0])
+    fig.subplots_adjust(left=0.08, right=0.72, bottom=0.1, top=0.94, hspace=0.08)
+    fig.text(0.01, 0.01, footnote, fontsize=7, color="0.4")
+    return fig
+
+
+def momentum_figure(plans_by_method: dict, case: str, footnote: str = DEFAULT_FOOTNOTE) -> Figure:
+    """|P|(t) and |L|(t), the arm's momentum with the base held, of every method for one cost case."""
+    curves = {m: (p.time, (np.linalg.norm(p.linear_momentum, axis=1), np.linalg.norm(p.angular_momentum, axis=1)))
+              for m, p in plans_by_method.items()}
+    return _time_panels(curves, ("|P| [N s]", "|L| about the base origin [N m s]"),
+                        f"The arm's momentum (base held): what the attitude control absorbs; cost case '{case}'",
+                        footnote)
+
+
+def free_floating_figure(motions_by_method: dict, case: str, footnote: str = DEFAULT_FOOTNOTE,
+                         base_mass: float | None = None) -> Figure:
+    """If the base floated free: its attitude change, its drift and the tool's distance from the line."""
+    curves = {m: (f.time, (np.linalg.norm(rotation_vector(f.base_rotation), axis=1),
+                           np.linalg.norm(f.base_position, axis=1), f.line_deviation))
+              for m, f in motions_by_method.items()}
+    return _time_panels(curves, ("base attitude change [rad]", "base drift [m]", "tool from the line [m]"),
+                        f"If the base{'' if base_mass is None else f' ({base_mass:g} kg)'} floated free (zero "
+                        f"momentum): base and tool; cost case '{case}'", footnote)
+
+
 def _slug(method: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in method)
 
@@ -316,13 +364,29 @@ def write_figures(plans_by_method_and_case: dict, out_dir, footnote: str = DEFAU
             path = out_dir / name
             fig.savefig(path, dpi=_DPI)
             written.append(path)
-    if len(plans) > 1:
-        for case in CASES:
-            by_method = {m: c[case] for m, c in plans.items() if case in c}
-            if len(by_method) > 1:
-                path = out_dir / f"compare_methods_{case}.png"
-                comparison_figure(by_method, case, footnote).savefig(path, dpi=_DPI)
-                written.append(path)
+    for case in CASES:
+        by_method = {m: c[case] for m, c in plans.items() if case in c}
+        if len(by_method) > 1:
+            path = out_dir / f"compare_methods_{case}.png"
+            comparison_figure(by_method, case, footnote).savefig(path, dpi=_DPI)
+            written.append(path)
+        if by_method:
+            path = out_dir / f"momentum_{case}.png"
+            momentum_figure(by_method, case, footnote).savefig(path, dpi=_DPI)
+            written.append(path)
+    return written
+
+
+def write_free_floating_figures(motions_by_method_and_case: dict, out_dir, footnote: str = DEFAULT_FOOTNOTE,
+                                base_mass: float | None = None) -> list[Path]:
+    """``free_floating_<case>.png`` for ``{method: {case: FreeFloatingMotion}}``; return their paths."""
+    out_dir, written = Path(out_dir), []
+    for case in CASES:
+        by_method = {m: c[case] for m, c in motions_by_method_and_case.items() if case in c}
+        if by_method:
+            path = out_dir / f"free_floating_{case}.png"
+            free_floating_figure(by_method, case, footnote, base_mass).savefig(path, dpi=_DPI)
+            written.append(path)
     return written
 
 

@@ -168,7 +168,7 @@ INTEGRAL_UNITS = {"force": "N^2 s", "moment": "N^2 m^2 s", "combined": "s"}
 COLUMNS = (
     ("method", "<"), ("cost", "<"),
     ("peak|F0|[N]", ">"), ("rms|F0|[N]", ">"), ("peak|N0|[Nm]", ">"), ("rms|N0|[Nm]", ">"),
-    ("int B dt", ">"), ("impulses", ">"), ("max|dP|[Ns]", ">"), ("max|dL|[Nms]", ">"),
+    ("int B dt", ">"), ("peak|L|[Nms]", ">"), ("impulses", ">"), ("max|dP|[Ns]", ">"), ("max|dL|[Nms]", ">"),
     ("|qd(T)|[rad/s]", ">"), ("ee err[m]", ">"), ("rot err[rad]", ">"), ("plan[s]", ">"), ("executable", "<"),
 )
 
@@ -179,7 +179,7 @@ def summary_row(plan, label: str | None = None) -> list[str]:
         label or plan.method, plan.cost,
         _fmt(s.peak_force, ".4g"), _fmt(s.rms_force, ".4g"), _fmt(s.peak_moment, ".4g"), _fmt(s.rms_moment, ".4g"),
         f"{_fmt(s.cost_integral, '.5g')} {INTEGRAL_UNITS.get(plan.cost, '')}".strip(),
-        str(s.impulse_count), _fmt(s.max_impulse_force), _fmt(s.max_impulse_moment),
+        _fmt(s.peak_angular_momentum, ".4g"), str(s.impulse_count), _fmt(s.max_impulse_force), _fmt(s.max_impulse_moment),
         _fmt(s.end_speed, ".2e"), _fmt(s.max_tracking_error, ".1e"),
         _fmt(s.max_orientation_error, ".1e") if plan.problem.task == "pose" else "-", _fmt(s.planning_time, ".2f"),
         "yes" if plan.executable else "no",
@@ -200,11 +200,25 @@ def format_table(plans, labels=None) -> str:
     out += [
         "",
         "int B dt: the run's own cost case; Case 3 uses each method's own w1, w2 (eq. 39): compare it within a method.",
+        "peak|L|: the arm's angular momentum about the base origin (base held), what the attitude control absorbs.",
         "impulses: joint-velocity jumps (each an impulse on the base); |qd(T)|: max joint speed of the last sample.",
         "ee err, rot err: largest distance of the tool point from the line, angle of the tool from its orientation "
         "path (task pose).",
     ]
     return "\n".join(out)
+
+
+def format_free_floating(floating: dict, base) -> str:
+    """What each plan would do to a free-floating base (``floating``: {label: {case: FreeFloatingMotion}})."""
+    header = ["method", "cost", "attitude[rad]", "drift[m]", "line dev[m]", "goal miss[m]"]
+    rows = [[label, case, _fmt(m.attitude_change[0], ".4g"), _fmt(m.position_drift, ".3g"),
+             _fmt(m.max_line_deviation, ".3g"), _fmt(m.goal_miss, ".3g")]
+            for label, motions in floating.items() for case, m in motions.items()]
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
+    lines = ["  ".join(c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(line, widths))).rstrip()
+             for line in [header, ["-" * w for w in widths], *rows]]
+    return "\n".join([f"if the base floated free ({base.mass:g} kg, zero momentum): the base's attitude change and "
+                      "drift, the tool's largest distance from the line and from the goal at the end", *lines])
 
 
 LIMIT_QUANTITIES = ("position", "velocity", "acceleration", "effort")
@@ -300,14 +314,17 @@ def _runs(args, methods, timings, quiet: bool) -> list[tuple[str, str]]:
     return runs
 
 
-def _plan_runs(problem, runs, costs, out_dir: Path, progress):
-    """Plan every run and write its CSV and JSON: (plans by label and case, failures, files written)."""
+def _plan_runs(problem, runs, costs, out_dir: Path, progress, base=None):
+    """Plan every run and write its CSV and JSON: (plans by label and case, free-floating predictions by label
+    and case (with a base body), failures, files written)."""
     from dataclasses import replace  # noqa: PLC0415
 
     from base_reaction_planner.cli.export import write_csv, write_json  # noqa: PLC0415
     from base_reaction_planner.core import planner  # noqa: PLC0415
+    from base_reaction_planner.core.spacecraft.free_floating import predict  # noqa: PLC0415
 
     results: dict[str, dict] = {}  # label ("global", "fixed/optimal") -> {case: plan}
+    floating: dict[str, dict] = {}
     failures, written = [], []
     for timing, method in runs:
         label = method if timing == "cycloid" else f"{method}/{timing}"
@@ -322,23 +339,45 @@ def _plan_runs(problem, runs, costs, out_dir: Path, progress):
             failures.append((label, exc.code, _one_line(exc)))
             continue
         results[label] = plans
+        if base is not None:
+            floating[label] = {case: predict(plan, base) for case, plan in plans.items()}
         for case, plan in plans.items():
             stem = out_dir / (f"{method}_{case}" if timing == "cycloid" else f"{method}_{timing}_{case}")
-            written += [write_csv(plan, stem.with_suffix(".csv")), write_json(plan, stem.with_suffix(".json"))]
-    return results, failures, written
+            motion = floating.get(label, {}).get(case)
+            written += [write_csv(plan, stem.with_suffix(".csv"), motion),
+                        write_json(plan, stem.with_suffix(".json"), motion, base)]
+    return results, floating, failures, written
 
 
-def _draw(results: dict, timings, out_dir: Path) -> list:
-    """The report's figures for the cycloid runs, the speed laws compared for ``fixed``."""
-    from base_reaction_planner.cli.figures import write_figures, write_timing_figures  # noqa: PLC0415
+def _draw(results: dict, floating: dict, timings, out_dir: Path, footnote: str, base_mass=None) -> list:
+    """The report's figures and the momentum for the cycloid runs, what a free-floating base would do, the
+    speed laws compared for ``fixed``."""
+    from base_reaction_planner.cli.figures import (  # noqa: PLC0415
+        write_figures,
+        write_free_floating_figures,
+        write_timing_figures,
+    )
 
     written = []
     cycloid_runs = {label: plans for label, plans in results.items() if "/" not in label}
     if cycloid_runs:
-        written += write_figures(cycloid_runs, out_dir)
+        written += write_figures(cycloid_runs, out_dir, footnote)
+    cycloid_floating = {label: motions for label, motions in floating.items() if "/" not in label}
+    if cycloid_floating:
+        written += write_free_floating_figures(cycloid_floating, out_dir, footnote, base_mass)
     by_timing = {timing: results[label] for timing in timings
                  for label in (["fixed"] if timing == "cycloid" else [f"fixed/{timing}"]) if label in results}
-    return written + write_timing_figures(by_timing, out_dir)
+    return written + write_timing_figures(by_timing, out_dir, footnote)
+
+
+def _footnote(configuration) -> str:
+    """What the figures say about the arm: the report's assumptions for the DH table, else the model's summary."""
+    from base_reaction_planner import parameters  # noqa: PLC0415
+    from base_reaction_planner.cli.figures import DEFAULT_FOOTNOTE  # noqa: PLC0415
+
+    if not configuration.params["robot_description"].strip():
+        return DEFAULT_FOOTNOTE
+    return "Arm: " + parameters.model_summary(configuration.params, configuration.chain).removeprefix("robot model: ")
 
 
 def _report_failures(failures, any_result: bool) -> None:
@@ -381,10 +420,11 @@ def run(argv) -> int:
         problem.path()
 
     started = time.perf_counter()
-    results, failures, written = _plan_runs(problem, runs, costs, out_dir, progress)
+    base = configuration.base_body()
+    results, floating, failures, written = _plan_runs(problem, runs, costs, out_dir, progress, base)
     if results and not args.no_plots:
         progress("drawing figures ...")
-        written += _draw(results, timings, out_dir)
+        written += _draw(results, floating, timings, out_dir, _footnote(configuration), base and base.mass)
     if results:
         labels = [label for label, plans in results.items() for _ in plans]
         every = [plan for plans in results.values() for plan in plans.values()]
@@ -392,6 +432,8 @@ def run(argv) -> int:
         limits = format_limit_usage(every, limit_usage)
         if limits:
             print("\n" + limits)
+        if floating:
+            print("\n" + format_free_floating(floating, base))
         print(f"\nwrote {len(written)} files to {out_dir} in {time.perf_counter() - started:.1f} s")
     if failures:
         _report_failures(failures, bool(results))

@@ -8,8 +8,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from base_reaction_planner.core.cost import CostWeights, Objective, combined_weights
-from base_reaction_planner.core.model.kinematics import chain_frames
-from base_reaction_planner.core.model.newton_euler import inverse_dynamics, momentum
+from base_reaction_planner.core.model.kinematics import chain_motion
+from base_reaction_planner.core.model.newton_euler import (
+    inverse_dynamics_of_motion,
+    momentum,
+    momentum_of_motion,
+)
 from base_reaction_planner.core.problem import PlanningProblem
 
 
@@ -85,6 +89,8 @@ class PlanSummary:
     max_force_step: float = 0.0  # largest |ΔF₀| of one step [N]
     max_moment_step: float = 0.0  # largest |ΔN₀| of one step [N m]
     max_orientation_error: float = 0.0  # pose task: max angle between the target and the tool's orientation [rad]
+    peak_linear_momentum: float = 0.0  # max |P| of the arm, base held [kg m/s = N s]
+    peak_angular_momentum: float = 0.0  # max |L| about the base origin, base held [kg m²/s = N m s]
 
     def as_dict(self) -> dict:
         return {k: (dict(v) if isinstance(v, dict) else v) for k, v in self.__dict__.items()}
@@ -112,6 +118,8 @@ class Plan:
     base_moment: np.ndarray  # (N, 3) N₀ [N m]
     joint_efforts: np.ndarray  # (N, m)
     summary: PlanSummary
+    linear_momentum: np.ndarray  # (N, 3) the arm's P [N s], base held, base axes
+    angular_momentum: np.ndarray  # (N, 3) the arm's L about the base origin [N m s], base axes
     jumps: tuple[Jump, ...] = ()
     steps: StepRecord | None = None
     executable: bool = True
@@ -176,11 +184,14 @@ def assemble(problem: PlanningProblem, method: str, objective: Objective, motion
     own motion (velocity jumps, its step record, acceleration steps, notes).
     """
     t, q, qd, qdd = motion.time, motion.positions, motion.velocities, motion.accelerations
-    dyn = inverse_dynamics(problem.chain, q, qd, qdd)
+    frames = chain_motion(problem.chain, q, qd, qdd)
+    dyn = inverse_dynamics_of_motion(problem.chain, frames)
+    linear_momentum, angular_momentum = momentum_of_motion(problem.chain, frames)
     targets = problem.path().evaluate(t)[0]
-    frames = chain_frames(problem.chain, q)
     summary = summarise(problem, objective, motion, dyn.base_force, dyn.base_moment, frames, targets, started,
                         evaluations, tuple(jumps), tuple(acceleration_steps))
+    summary = replace(summary, peak_linear_momentum=float(np.max(np.linalg.norm(linear_momentum, axis=1))),
+                      peak_angular_momentum=float(np.max(np.linalg.norm(angular_momentum, axis=1))))
     return Plan(
         problem=problem,
         method=method,
@@ -196,6 +207,8 @@ def assemble(problem: PlanningProblem, method: str, objective: Objective, motion
         base_moment=dyn.base_moment,
         joint_efforts=dyn.joint_efforts,
         summary=summary,
+        linear_momentum=linear_momentum,
+        angular_momentum=angular_momentum,
         jumps=tuple(jumps),
         steps=steps,
         executable=executable,

@@ -35,6 +35,9 @@ from base_reaction_planner.core.methods.registry import method as find_method
 from base_reaction_planner.core.plan import Plan, combined_from
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.settings import REQUEST_DEFAULTS
+from base_reaction_planner.core.spacecraft import free_floating
+from base_reaction_planner.core.spacecraft.base_body import BaseBody
+from base_reaction_planner.core.spacecraft.free_floating import FreeFloatingMotion
 from base_reaction_planner.core.timing.timed_plan import (
     check_timing,
     cycloid_problem,
@@ -55,13 +58,17 @@ class PlanResult:
     ``baseline`` is the plan itself when it is that plan, None when the
     baseline failed (``baseline_error`` says why). ``planning_time`` [s]:
     wall time of the plan (for ``combined``, with the force and moment plans
-    it needs), not of the baseline.
+    it needs), not of the baseline. With a base body, ``free_floating`` (and
+    ``baseline_free_floating``) say what the base and the tool would do if the
+    base floated free (:mod:`~base_reaction_planner.core.spacecraft.free_floating`).
     """
 
     plan: Plan
     baseline: Plan | None
     baseline_error: str
     planning_time: float
+    free_floating: FreeFloatingMotion | None = None
+    baseline_free_floating: FreeFloatingMotion | None = None
 
 
 def _check_cost(cost: str) -> None:
@@ -134,16 +141,21 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
     return {case: out[case] for case in cases}
 
 
-def plan_with_baseline(problem: PlanningProblem, method: str = DEFAULT_METHOD,
-                       cost: str = REQUEST_DEFAULTS.cost) -> PlanResult:
-    """The plan, and the ``fixed`` cycloid plan of its duration judged by the same weights (the baseline)."""
+def plan_with_baseline(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = REQUEST_DEFAULTS.cost,
+                       base_body: BaseBody | None = None) -> PlanResult:
+    """The plan, and the ``fixed`` cycloid plan of its duration judged by the same weights (the baseline);
+    with ``base_body``, what each would do to a free-floating base."""
     started = time.perf_counter()
     main = plan(problem, method, cost)
     planning_time = time.perf_counter() - started
     if method == "fixed" and problem.settings.timing == "cycloid":
-        return PlanResult(main, main, "", planning_time)
-    try:
-        baseline = plan(cycloid_problem(problem, main.time[-1]), "fixed", cost, weights=main.weights)
-    except PlanningError as exc:
-        return PlanResult(main, None, str(exc), planning_time)
-    return PlanResult(main, baseline, "", planning_time)
+        baseline, error = main, ""
+    else:
+        try:
+            baseline, error = plan(cycloid_problem(problem, main.time[-1]), "fixed", cost, weights=main.weights), ""
+        except PlanningError as exc:
+            baseline, error = None, str(exc)
+    if base_body is None:
+        return PlanResult(main, baseline, error, planning_time)
+    return PlanResult(main, baseline, error, planning_time, free_floating.predict(main, base_body),
+                      None if baseline is None else free_floating.predict(baseline, base_body))

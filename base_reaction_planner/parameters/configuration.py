@@ -23,6 +23,7 @@ from base_reaction_planner.core.model.chain import SerialChain
 from base_reaction_planner.core.planner import METHODS
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.settings import HookeJeevesOptions, PlannerSettings
+from base_reaction_planner.core.spacecraft.base_body import BaseBody
 from base_reaction_planner.core.timing.timed_plan import check_timing
 from base_reaction_planner.parameters.params_file import check_value, read_params_file
 from base_reaction_planner.parameters.robot_model import build_chain
@@ -68,7 +69,19 @@ class Configuration:
         for name, known in (("method", METHODS), ("cost", COST_CASES)):
             if params[name] not in known:
                 raise ConfigError(f"parameter {name!r} must be one of {', '.join(known)}, got {params[name]!r}")
-        return cls(dict(params), chain)
+        configuration = cls(dict(params), chain)
+        try:
+            configuration.base_body()
+        except PlanningError as exc:
+            raise ConfigError(f"parameters 'base.*': {exc}") from None
+        return configuration
+
+    def base_body(self) -> BaseBody | None:
+        """The spacecraft body of ``base.*``, or None (``base.mass`` 0: a held base, no free-floating prediction)."""
+        p = self.params
+        if p["base.mass"] == 0.0:
+            return None
+        return BaseBody(p["base.mass"], p["base.center_of_mass"], p["base.inertia"])
 
     def check_defaults(self) -> "Configuration":
         """Also check that a request that leaves every field empty can be planned as far as its fields go

@@ -38,6 +38,7 @@ SIZES = {
     "per joint": "one value per joint of the arm",
     "3 per joint": "3 values per joint of the arm",
     "6 per joint": "6 values per joint of the arm",
+    "6": "6 values",
     "redundant": "names of the arm's joints, (number of joints - 3) of them; task pose: (number of joints - 6), "
                  "or the first of the (number of joints - 3)",
 }
@@ -193,6 +194,12 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
              low=0.0, high=NO_LIMIT),
     _setting("max_base_moment", "float", "default limit on the base moment |N0| every plan keeps [N m]; 0: none",
              low=0.0, high=NO_LIMIT),
+    ParameterSpec("base.mass", 0.0, "float", "the spacecraft body the arm is mounted on: its mass [kg]; 0: no body "
+                  "given, no free-floating prediction", low=0.0, high=NO_LIMIT),
+    ParameterSpec("base.center_of_mass", [0.0, 0.0, 0.0], "float[]", "the spacecraft body's centre of mass in the "
+                  "base frame [m]", size="3"),
+    ParameterSpec("base.inertia", [0.0] * 6, "float[]", "the spacecraft body's inertia about its centre of mass, "
+                  "base axes: ixx, ixy, ixz, iyy, iyz, izz [kg m^2] (URDF order)", size="6"),
     ParameterSpec("wrench_publish_mode", "realtime", "str", "base_wrench playback: realtime or burst",
                   choices=PUBLISH_MODES, scope="node"),
     ParameterSpec("trajectory_efforts", True, "bool", "fill the trajectory's effort fields with the planned joint "

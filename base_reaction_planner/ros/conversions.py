@@ -348,14 +348,20 @@ def fill_response(response, resolved: ResolvedRequest, result: PlanResult):
     response.cost_integral = float(s.cost_integral)
     response.planning_time = float(planning_time)
     response.duration = float(plan.time[-1])
+    response.peak_linear_momentum = float(s.peak_linear_momentum)
+    response.peak_angular_momentum = float(s.peak_angular_momentum)
     if baseline is not None:
         b = baseline.summary
         response.baseline_peak_force = float(b.peak_force)
         response.baseline_peak_moment = float(b.peak_moment)
         response.baseline_cost_integral = float(b.cost_integral)
+        response.baseline_peak_linear_momentum = float(b.peak_linear_momentum)
+        response.baseline_peak_angular_momentum = float(b.peak_angular_momentum)
     else:
         response.baseline_peak_force = response.baseline_peak_moment = float('nan')
         response.baseline_cost_integral = float('nan')
+        response.baseline_peak_linear_momentum = response.baseline_peak_angular_momentum = float('nan')
+    fill_free_floating(response, result)
     parts = [
         f'method {resolved.method}, cost {resolved.cost}, start from {resolved.start_source}: '
         f'{len(plan.time)} points over {plan.time[-1]:g} s; peak |F0| {s.peak_force:.6g} N, '
@@ -372,6 +378,9 @@ def fill_response(response, resolved: ResolvedRequest, result: PlanResult):
                      f'cost integral {baseline.summary.cost_integral:.6g}')
     else:
         parts.append(f'baseline (fixed) failed: {result.baseline_error}')
+    parts.append(momentum_summary(plan, baseline))
+    if result.free_floating is not None:
+        parts.append(free_floating_summary(result))
     if executable:
         parts.append('executable')
     else:
@@ -379,6 +388,41 @@ def fill_response(response, resolved: ResolvedRequest, result: PlanResult):
     parts.extend(n for n in plan.notes if n not in reasons)
     response.message = '. '.join(parts)
     return response
+
+
+def fill_free_floating(response, result: PlanResult) -> None:
+    """The free-floating prediction's figures (all zero, ``free_floating`` false, without a base body)."""
+    ff = result.free_floating
+    response.free_floating = ff is not None
+    if ff is None:
+        return
+    angle, axis = ff.attitude_change
+    response.base_attitude_change = angle
+    response.base_attitude_axis.x, response.base_attitude_axis.y, response.base_attitude_axis.z = (float(v) for v in axis)
+    response.base_position_drift = ff.position_drift
+    response.tool_line_deviation = ff.max_line_deviation
+    response.tool_goal_miss = ff.goal_miss
+    base = result.baseline_free_floating
+    response.baseline_base_attitude_change = float('nan') if base is None else base.attitude_change[0]
+
+
+def momentum_summary(plan: Plan, baseline: Plan | None) -> str:
+    """The momentum the base's attitude control must absorb, in words."""
+    s = plan.summary
+    text = f'peak |P| {s.peak_linear_momentum:.4g} N s, peak |L| {s.peak_angular_momentum:.4g} N m s (base held)'
+    if baseline is not None:
+        text += f' against {baseline.summary.peak_angular_momentum:.4g} N m s for the baseline'
+    return text
+
+
+def free_floating_summary(result: PlanResult) -> str:
+    """What a free-floating base would do, in words."""
+    ff = result.free_floating
+    angle, axis = ff.attitude_change
+    axis_text = ', '.join(f'{v:.3g}' for v in np.round(axis, 3) + 0.0)
+    return (f'if the base floated free: it turns {angle:.4g} rad about [{axis_text}] and drifts '
+            f'{ff.position_drift:.3g} m; the tool leaves the line by up to {ff.max_line_deviation:.3g} m and ends '
+            f'{ff.goal_miss:.3g} m from the goal')
 
 
 def pose_summary(plan: Plan) -> str:

@@ -244,7 +244,8 @@ class PlannerNode(Node):
         joint_state = self.latest_joint_state()
         try:
             resolved = conv.resolve_request(request, configuration, joint_state)
-            result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost)
+            result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost,
+                                                configuration.base_body())
             conv.fill_response(response, resolved, result)
         except PlanningError as exc:
             conv.fill_error(response, exc)

@@ -20,11 +20,12 @@ from helpers.paths import ROOT
 TOP_KEYS = {
     "joint_names", "base_frame", "points", "base_wrench", "start_positions", "goal", "duration",
     "max_acceleration", "method", "cost", "timing", "summary", "executable", "notes", "weights", "jumps",
-    "task", "goal_orientation", "max_angular_acceleration",
+    "task", "goal_orientation", "max_angular_acceleration", "momentum", "free_floating",
 }
 POINT_KEYS = {"t", "positions", "velocities", "accelerations"}
 WRENCH_KEYS = {"t", "force", "torque"}
 JUMP_KEYS = {"t", "velocity_before", "velocity_after", "impulse_force", "impulse_moment"}
+MOMENTUM_KEYS = {"t", "linear", "angular"}
 
 
 def _problem(time_step=None):
@@ -56,6 +57,8 @@ def test_json_has_exactly_the_specified_keys(any_plan):
     assert all(set(p) == POINT_KEYS for p in data["points"])
     assert all(set(w) == WRENCH_KEYS for w in data["base_wrench"])
     assert all(set(j) == JUMP_KEYS for j in data["jumps"])
+    assert all(set(p) == MOMENTUM_KEYS for p in data["momentum"])
+    assert data["free_floating"] is None  # no base body given
     assert set(data["weights"]) == {"force", "moment"}
     assert set(data["summary"]) == set(any_plan.summary.as_dict())
 
@@ -152,7 +155,7 @@ def test_csv_header_names_and_units(tmp_path, fixed_plan):
     header, _ = _read_csv(export.write_csv(fixed_plan, tmp_path / "plan.csv"))
     names = fixed_plan.joint_names
     m = len(names)
-    assert len(header) == 1 + 3 * m + 3 + 3 + 3 + 3 + 2
+    assert len(header) == 1 + 3 * m + 3 + 3 + 3 + 3 + 2 + 3 + 3 + 2
     assert header[0] == "t[s]"
     assert header[1:1 + m] == [f"q_{n}[rad]" for n in names]
     assert header[1 + m:1 + 2 * m] == [f"qd_{n}[rad/s]" for n in names]
@@ -160,6 +163,7 @@ def test_csv_header_names_and_units(tmp_path, fixed_plan):
     assert header[1 + 3 * m:] == [
         "ee_x[m]", "ee_y[m]", "ee_z[m]", "target_x[m]", "target_y[m]", "target_z[m]",
         "F0_x[N]", "F0_y[N]", "F0_z[N]", "N0_x[N m]", "N0_y[N m]", "N0_z[N m]", "|F0|[N]", "|N0|[N m]",
+        "P_x[N s]", "P_y[N s]", "P_z[N s]", "L_x[N m s]", "L_y[N m s]", "L_z[N m s]", "|P|[N s]", "|L|[N m s]",
     ]
     assert len(set(header)) == len(header)
 
@@ -187,6 +191,10 @@ def test_csv_round_trips_to_the_plan(tmp_path, any_plan):
     np.testing.assert_allclose(moment, plan.base_moment, **tol)
     np.testing.assert_allclose(take(1)[:, 0], np.linalg.norm(plan.base_force, axis=1), **tol)
     np.testing.assert_allclose(take(1)[:, 0], np.linalg.norm(plan.base_moment, axis=1), **tol)
+    np.testing.assert_allclose(take(3), plan.linear_momentum, **tol)
+    np.testing.assert_allclose(take(3), plan.angular_momentum, **tol)
+    np.testing.assert_allclose(take(1)[:, 0], np.linalg.norm(plan.linear_momentum, axis=1), **tol)
+    np.testing.assert_allclose(take(1)[:, 0], np.linalg.norm(plan.angular_momentum, axis=1), **tol)
     assert np.all(np.diff(table[:, 0]) > 0.0)
 
 
@@ -238,3 +246,26 @@ def test_a_pose_plan_exports_its_task_and_the_tool_orientations(tmp_path):
     np.testing.assert_allclose(reached, commanded, rtol=0, atol=1e-9)
     np.testing.assert_allclose(commanded[-1], quat, rtol=0, atol=1e-12)
     assert export.plan_to_dict(planner.plan(_problem(), "fixed", "force"))["goal_orientation"] is None
+
+
+def test_a_free_floating_prediction_is_exported(tmp_path, fixed_plan):
+    """JSON: the prediction's series and figures; CSV: the base pose and the tool in inertial space per sample."""
+    import json
+
+    from base_reaction_planner.core.spacecraft.base_body import BaseBody
+    from base_reaction_planner.core.spacecraft.free_floating import predict
+
+    base = BaseBody(50.0, [0.0, 0.0, -0.3], [5.0, 0.0, 0.0, 5.0, 0.0, 4.0])
+    motion = predict(fixed_plan, base)
+    data = json.loads(export.write_json(fixed_plan, tmp_path / "plan.json", motion, base).read_text())
+    ff = data["free_floating"]
+    assert ff["attitude_change"] == pytest.approx(motion.attitude_change[0], rel=1e-15)
+    assert ff["goal_miss"] == pytest.approx(motion.goal_miss, rel=1e-15) and ff["goal_miss"] > 0.0
+    np.testing.assert_allclose(ff["tool_position"], motion.tool_position, rtol=0, atol=1e-15)
+    assert ff["base"]["mass"] == 50.0 and len(ff["base_orientation"]) == fixed_plan.time.size
+    header, table = _read_csv(export.write_csv(fixed_plan, tmp_path / "plan.csv", motion))
+    start = header.index("base_x[m]")
+    assert header[start:] == ["base_x[m]", "base_y[m]", "base_z[m]", "base_qx", "base_qy", "base_qz", "base_qw",
+                              "tool_x[m]", "tool_y[m]", "tool_z[m]"]
+    np.testing.assert_allclose(table[:, start:start + 3], motion.base_position, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(table[:, -3:], motion.tool_position, rtol=0, atol=1e-15)

@@ -48,7 +48,9 @@ def test_fixed_force_writes_the_files_and_a_table_row(tmp_path, capsys):
     assert float(row[2]) == pytest.approx(data["summary"]["peak_force"], rel=1e-3)
     assert float(row[4]) == pytest.approx(data["summary"]["peak_moment"], rel=1e-3)
     assert row[-1] == "yes"  # the fixed baseline is continuous, executable
-    assert row[7] == "0"  # and has no velocity jumps
+    assert row[cli.COLUMNS.index(("impulses", ">"))] == "0"  # and has no velocity jumps
+    assert float(row[cli.COLUMNS.index(("peak|L|[Nms]", ">"))]) == pytest.approx(
+        data["summary"]["peak_angular_momentum"], rel=1e-3)
 
 
 def test_flags_reach_the_plan(tmp_path, capsys):
@@ -94,7 +96,8 @@ def test_figures_are_valid_non_trivial_pngs(figures_run):
     pngs = sorted(out_dir.glob("*.png"))
     expected = {f"fig{n}_{name}_local.png" for n, name in
                 ((4, "base_force"), (5, "base_moment"), (6, "ee_x"), (7, "ee_y"), (8, "ee_z"), (9, "q1_case3"))}
-    expected |= {f"compare_methods_{case}.png" for case in ("force", "moment", "combined")}
+    expected |= {f"{kind}_{case}.png" for kind in ("compare_methods", "momentum") for case in ("force", "moment",
+                                                                                                "combined")}
     assert {p.name for p in pngs} == expected
     for png in pngs:
         blob = png.read_bytes()

@@ -170,3 +170,52 @@ class PinocchioArm:
         world = self.data.oMi[first].act(self.data.f[first])
         in_base = self.world_base.actInv(world)
         return -in_base.linear.copy(), -in_base.angular.copy(), self.ours(tau)
+
+    def momentum(self, q, qd):
+        """(P, L) of the arm, base held, base frame, L about the base origin (Pinocchio's centroidal momentum
+        moved from the centre of mass)."""
+        qp, vp = self.configuration(q), self.velocity(qd)
+        h = pin.computeCentroidalMomentum(self.model, self.data, qp, vp)
+        com = pin.centerOfMass(self.model, self.data, qp)
+        base = self.world_base
+        linear = h.linear
+        angular = h.angular + np.cross(com - base.translation, linear)
+        return base.rotation.T @ linear, base.rotation.T @ angular
+
+
+class FreeFlyingArm:
+    """Pinocchio's model of a URDF arm on a free-flying base: a free-flyer root joint carrying the base body
+    (its inertia replaced by ``base``), the chain's joints, every other joint locked at zero; no gravity."""
+
+    def __init__(self, xml: str, chain, base):
+        full = pin.buildModelFromXML(xml, pin.JointModelFreeFlyer())
+        keep = set(chain.joint_names) | {"root_joint"}
+        lock = [full.getJointId(n) for n in full.names[1:] if n not in keep]
+        self.model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
+        self.model.inertias[1] = pin.Inertia(base.mass, np.asarray(base.center_of_mass), np.asarray(base.inertia))
+        self.model.gravity = pin.Motion.Zero()
+        self.data = self.model.createData()
+        joints = [self.model.joints[self.model.getJointId(n)] for n in chain.joint_names]
+        self.q_index, self.v_index = [j.idx_q for j in joints], [j.idx_v for j in joints]
+
+    def configuration(self, position, rotation, q) -> np.ndarray:
+        out = pin.neutral(self.model)
+        out[:3], out[3:7] = position, pin.Quaternion(np.asarray(rotation)).coeffs()
+        out[self.q_index] = q
+        return out
+
+    def velocity(self, twist, qd) -> np.ndarray:
+        """Pinocchio's v: the base's twist in its own frame (v of its origin, ω), then the joint rates."""
+        out = np.zeros(self.model.nv)
+        out[:6], out[self.v_index] = twist, qd
+        return out
+
+    def total_momentum(self, position, rotation, twist, q, qd) -> np.ndarray:
+        """The whole system's momentum (6,), about its centre of mass, world frame."""
+        return pin.computeCentroidalMomentum(self.model, self.data, self.configuration(position, rotation, q),
+                                             self.velocity(twist, qd)).np.copy()
+
+    def zero_momentum_twist(self, q, qd) -> np.ndarray:
+        """The base twist that makes the total momentum zero, from Pinocchio's centroidal momentum matrix."""
+        ag = pin.computeCentroidalMap(self.model, self.data, self.configuration(np.zeros(3), np.eye(3), q))
+        return -np.linalg.solve(ag[:, :6], ag @ self.velocity(np.zeros(6), qd))

@@ -59,6 +59,17 @@ RESPONSE_FIELDS = {
     'baseline_peak_moment': 'double',
     'baseline_cost_integral': 'double',
     'duration': 'double',
+    'peak_linear_momentum': 'double',
+    'peak_angular_momentum': 'double',
+    'baseline_peak_linear_momentum': 'double',
+    'baseline_peak_angular_momentum': 'double',
+    'free_floating': 'boolean',
+    'base_attitude_change': 'double',
+    'base_attitude_axis': 'geometry_msgs/Vector3',
+    'base_position_drift': 'double',
+    'tool_line_deviation': 'double',
+    'tool_goal_miss': 'double',
+    'baseline_base_attitude_change': 'double',
 }
 
 ERROR_CODES = (
@@ -91,7 +102,10 @@ def test_fields_added_later_come_last(srv):
     # Newer fields were appended at the end of each part, so older clients' field order holds.
     assert list(srv.Request.get_fields_and_field_types())[-6:] == [
         'timing', 'max_base_force', 'max_base_moment', 'task', 'goal_orientation', 'max_angular_acceleration']
-    assert list(srv.Response.get_fields_and_field_types())[-1] == 'duration'
+    fields = list(srv.Response.get_fields_and_field_types())
+    assert fields[fields.index('duration') - 1:fields.index('duration') + 2] == [
+        'baseline_cost_integral', 'duration', 'peak_linear_momentum']
+    assert fields[-1] == 'baseline_base_attitude_change'
 
 
 def test_request_defaults_mean_use_the_parameters(srv):

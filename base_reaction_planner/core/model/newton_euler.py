@@ -88,12 +88,16 @@ def base_wrench_of_motion(chain: SerialChain, mo: ChainMotion) -> tuple[np.ndarr
 
 
 def momentum(chain: SerialChain, q, qd) -> tuple[np.ndarray, np.ndarray]:
-    """Linear momentum P [kg m/s] and angular momentum L₀ about the base origin [kg m²/s].
+    """Linear momentum P [kg m/s] and angular momentum L₀ about the base origin [kg m²/s], base axes.
 
-    Used for jump impulses and as the physics oracle F₀ = −dP/dt, N₀ = −dL₀/dt
-    (zero gravity).
+    The arm's own, with the base held. With zero gravity F₀ = −dP/dt and
+    N₀ = −dL₀/dt; used for jump impulses and for the spacecraft's momentum budget.
     """
-    mo = chain_motion(chain, q, qd)
+    return momentum_of_motion(chain, chain_motion(chain, q, qd))
+
+
+def momentum_of_motion(chain: SerialChain, mo: ChainMotion) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`momentum` of an already computed :class:`ChainMotion` (its accelerations are not used)."""
     centres, velocity, _, _, spin = _body_terms(chain, mo)
     linear = chain.masses[None, :, None] * velocity
     return linear.sum(axis=1), (cross(centres, linear) + spin).sum(axis=1)

@@ -29,3 +29,12 @@ def norm(v) -> float:
     if scale == 0.0 or not np.isfinite(scale):
         return scale
     return scale * float(np.sqrt(np.sum((v / scale) ** 2)))
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """[v]× (..., 3, 3), the matrix with [v]× u = v × u, for vectors v (..., 3)."""
+    v = np.asarray(v)
+    out = np.zeros(v.shape + (3,), dtype=v.dtype)
+    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return out
