@@ -71,6 +71,7 @@ base_reaction_planner:
     timing_zero_end_acceleration: false          # optimised laws: path acceleration also zero at both ends
     max_base_force: 0.0                          # limit on |F0| every plan keeps [N]; 0: none
     max_base_moment: 0.0                         # limit on |N0| every plan keeps [N m]; 0: none
+    max_base_angular_momentum: 0.0               # limit on the arm's |L| about the base origin [N m s]; 0: none
     base:                                        # the spacecraft body, for the free-floating prediction
       mass: 0.0                                  # [kg]; 0: not given (a held base, no prediction)
       center_of_mass: [0.0, 0.0, 0.0]            # [m], base frame

@@ -134,6 +134,9 @@ def build_parser(methods, costs, timings=()) -> argparse.ArgumentParser:
                         help="limit on the base force |F0| every plan keeps [N] (0: none; default: config)")
     parser.add_argument("--max-base-moment", type=float, default=None, metavar="NM",
                         help="limit on the base moment |N0| every plan keeps [N m] (0: none; default: config)")
+    parser.add_argument("--max-base-angular-momentum", type=float, default=None, metavar="NMS",
+                        help="limit on the arm's angular momentum |L| about the base origin every plan keeps [N m s] "
+                             "(0: none; default: config)")
     parser.add_argument("--out", type=Path, default=Path("out"), metavar="DIR",
                         help="output folder (default: out/)")
     parser.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
@@ -144,6 +147,7 @@ def build_parser(methods, costs, timings=()) -> argparse.ArgumentParser:
 FLAG_PARAMETERS = (("duration", "--duration"), ("max_acceleration", "--max-acceleration"),
                    ("time_step", "--time-step"), ("goal", "--goal"), ("start_positions", "--start-positions"),
                    ("max_base_force", "--max-base-force"), ("max_base_moment", "--max-base-moment"),
+                   ("max_base_angular_momentum", "--max-base-angular-momentum"),
                    ("task", "--task"), ("max_angular_acceleration", "--max-angular-acceleration"))
 """Parameters a command-line flag overrides (through the parameter table's own checks)."""
 

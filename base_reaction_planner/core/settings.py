@@ -58,6 +58,7 @@ class PlannerSettings:
     timing_zero_end_acceleration: bool = False  # optimised laws: s̈ = 0 at both ends too
     max_base_force: float = 0.0  # limit on |F₀| [N] every plan must keep; 0: none
     max_base_moment: float = 0.0  # limit on |N₀| [N m]; 0: none
+    max_base_angular_momentum: float = 0.0  # limit on the arm's |L| about the base origin [N m s]; 0: none
 
     def __post_init__(self) -> None:
         for name in ("time_step", "sample_period", "ik_tolerance", "max_condition"):
@@ -81,7 +82,7 @@ class PlannerSettings:
                 raise InvalidRequest(f"{name} must be 'newton' or 'hooke_jeeves', got {getattr(self, name)!r}")
         if self.timing not in TIMING_LAWS:
             raise InvalidRequest(f"unknown timing {self.timing!r}; known timings: {', '.join(TIMING_LAWS)}")
-        for name, unit in (("max_base_force", "N"), ("max_base_moment", "N m")):
+        for name, unit in (("max_base_force", "N"), ("max_base_moment", "N m"), ("max_base_angular_momentum", "N m s")):
             value = getattr(self, name)
             if not np.isfinite(value) or value < 0.0:
                 raise InvalidRequest(f"{name} must be finite and >= 0 {unit} (0: no limit), got {value}")

@@ -121,8 +121,9 @@ class Configuration:
 
     def problem(self, start_positions=None, goal=None, *, duration: float | None = None,
                 max_acceleration: float | None = None, time_step: float | None = None, timing: str | None = None,
-                max_base_force: float | None = None, max_base_moment: float | None = None, task: str | None = None,
-                goal_orientation=None, max_angular_acceleration: float | None = None) -> PlanningProblem:
+                max_base_force: float | None = None, max_base_moment: float | None = None,
+                max_base_angular_momentum: float | None = None, task: str | None = None, goal_orientation=None,
+                max_angular_acceleration: float | None = None) -> PlanningProblem:
         """The planning problem of a request: every field given overrides its parameter, ``None`` keeps it (and
         an acceleration bound kept so is one of the problem's ``default_bounds``: not the caller's own)."""
         p = self.params
@@ -132,7 +133,8 @@ class Configuration:
 
         settings = replace(self.settings(time_step), timing=pick(timing, "timing"),
                            max_base_force=pick(max_base_force, "max_base_force"),
-                           max_base_moment=pick(max_base_moment, "max_base_moment"))
+                           max_base_moment=pick(max_base_moment, "max_base_moment"),
+                           max_base_angular_momentum=pick(max_base_angular_momentum, "max_base_angular_momentum"))
         return PlanningProblem(
             self.chain, np.asarray(pick(start_positions, "start_positions"), dtype=float),
             np.asarray(pick(goal, "goal"), dtype=float), pick(duration, "duration"),

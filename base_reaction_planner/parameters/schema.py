@@ -194,6 +194,8 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
              low=0.0, high=NO_LIMIT),
     _setting("max_base_moment", "float", "default limit on the base moment |N0| every plan keeps [N m]; 0: none",
              low=0.0, high=NO_LIMIT),
+    _setting("max_base_angular_momentum", "float", "default limit on the arm's angular momentum |L| about the base "
+             "origin every plan keeps [N m s] (what the attitude control must absorb); 0: none", low=0.0, high=NO_LIMIT),
     ParameterSpec("base.mass", 0.0, "float", "the spacecraft body the arm is mounted on: its mass [kg]; 0: no body "
                   "given, no free-floating prediction", low=0.0, high=NO_LIMIT),
     ParameterSpec("base.center_of_mass", [0.0, 0.0, 0.0], "float[]", "the spacecraft body's centre of mass in the "

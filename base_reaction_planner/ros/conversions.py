@@ -209,6 +209,8 @@ def resolve_request(request, configuration: Configuration, joint_state=None) -> 
     check_timing(method, timing)
     max_base_force = _time_field('max_base_force', request.max_base_force, params, 'N')
     max_base_moment = _time_field('max_base_moment', request.max_base_moment, params, 'N m')
+    max_base_angular_momentum = _time_field('max_base_angular_momentum', request.max_base_angular_momentum, params,
+                                            'N m s')
     task, goal_orientation = _task_fields(request, params)
     max_angular_acceleration = _time_field('max_angular_acceleration', request.max_angular_acceleration, params,
                                            'rad/s^2')
@@ -226,7 +228,8 @@ def resolve_request(request, configuration: Configuration, joint_state=None) -> 
     problem = configuration.problem(  # the bounds a request leaves 0 are the parameters' (not its own)
         start, None if goal == [0.0, 0.0, 0.0] else goal, duration=duration,
         max_acceleration=max_acceleration if request.max_acceleration else None,
-        time_step=time_step, timing=timing, max_base_force=max_base_force, max_base_moment=max_base_moment, task=task,
+        time_step=time_step, timing=timing, max_base_force=max_base_force, max_base_moment=max_base_moment,
+        max_base_angular_momentum=max_base_angular_momentum, task=task,
         goal_orientation=goal_orientation,
         max_angular_acceleration=max_angular_acceleration if request.max_angular_acceleration else None)
     return ResolvedRequest(problem, method, cost, source, bool(params['trajectory_efforts']))

@@ -40,6 +40,7 @@ REQUEST_FIELDS = {
     'task': 'string',
     'goal_orientation': 'geometry_msgs/Quaternion',
     'max_angular_acceleration': 'double',
+    'max_base_angular_momentum': 'double',
 }
 
 RESPONSE_FIELDS = {
@@ -100,8 +101,9 @@ def test_response_fields_and_types(srv):
 
 def test_fields_added_later_come_last(srv):
     # Newer fields were appended at the end of each part, so older clients' field order holds.
-    assert list(srv.Request.get_fields_and_field_types())[-6:] == [
-        'timing', 'max_base_force', 'max_base_moment', 'task', 'goal_orientation', 'max_angular_acceleration']
+    assert list(srv.Request.get_fields_and_field_types())[-7:] == [
+        'timing', 'max_base_force', 'max_base_moment', 'task', 'goal_orientation', 'max_angular_acceleration',
+        'max_base_angular_momentum']
     fields = list(srv.Response.get_fields_and_field_types())
     assert fields[fields.index('duration') - 1:fields.index('duration') + 2] == [
         'baseline_cost_integral', 'duration', 'peak_linear_momentum']

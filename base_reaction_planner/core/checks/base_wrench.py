@@ -1,4 +1,5 @@
-"""The base-wrench limits every plan keeps: ``max_base_force`` and ``max_base_moment`` (0: none)."""
+"""The limits on the base every plan keeps: ``max_base_force``, ``max_base_moment`` and
+``max_base_angular_momentum`` (the arm's momentum the attitude control must absorb); 0: none."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ WRENCH_TOLERANCE = 1e-3
 
 
 def check_base_wrench(plan: Plan) -> Plan:
-    """Raise :class:`InfeasibleTiming` if the plan's peak |F₀| or |N₀| exceeds the settings' limits.
+    """Raise :class:`InfeasibleTiming` if the plan's peak |F₀|, |N₀| or |L| exceeds the settings' limits.
 
     The message says the peak reached and the shortest duration of a motion
     along the path (redundant joints held) that keeps within the limits.
@@ -22,7 +23,9 @@ def check_base_wrench(plan: Plan) -> Plan:
     settings = plan.problem.settings
     for limit, magnitudes, name, unit, what in (
             (settings.max_base_force, np.linalg.norm(plan.base_force, axis=1), "max_base_force", "N", "|F0|"),
-            (settings.max_base_moment, np.linalg.norm(plan.base_moment, axis=1), "max_base_moment", "N m", "|N0|")):
+            (settings.max_base_moment, np.linalg.norm(plan.base_moment, axis=1), "max_base_moment", "N m", "|N0|"),
+            (settings.max_base_angular_momentum, np.linalg.norm(plan.angular_momentum, axis=1),
+             "max_base_angular_momentum", "N m s", "|L|")):
         if limit > 0.0 and magnitudes.max() > limit * (1.0 + WRENCH_TOLERANCE):
             k = int(np.argmax(magnitudes))
             raise InfeasibleTiming(

@@ -12,7 +12,9 @@ q̇ = q′ ṡ and q̈ = q′ s̈ + q″ ṡ², Newton–Euler gives for every s
 * a(s) = RNEA(q, 0, q′) − c: the wrench per unit s̈,
 * b(s) = RNEA(q, q′, q″) − c: the wrench per unit ṡ²,
 
-and the same for the joint efforts. Joint speeds are q′ ṡ, joint
+and the same for the joint efforts; the arm's angular momentum about the
+base origin is l(s) ṡ with l = L(q, q′) (momentum is linear in the joint
+speeds). Joint speeds are q′ ṡ, joint
 accelerations q′ s̈ + q″ ṡ². Everything in the base frame, moments about its
 origin, W = [F₀, N₀] (6 components) [N, N m]; s [m].
 """
@@ -25,7 +27,7 @@ from typing import Protocol
 import numpy as np
 from scipy.interpolate import BSpline, make_lsq_spline
 
-from base_reaction_planner.core.model.newton_euler import inverse_dynamics
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics, momentum
 from base_reaction_planner.core.problem import PlanningProblem
 
 TRACK_NODES = 17
@@ -102,6 +104,7 @@ class PathCoefficients:
     effort_a: np.ndarray  # (K, m)
     effort_b: np.ndarray  # (K, m)
     effort_c: np.ndarray  # (K, m)
+    momentum_l: np.ndarray  # (K, 3) angular momentum per unit path speed [N m s² / m]: L = l ṡ
 
     @property
     def has_static_load(self) -> bool:
@@ -148,4 +151,5 @@ def path_coefficients(problem: PlanningProblem, s: np.ndarray, redundant: Redund
         effort_a=per_acc.joint_efforts - static.joint_efforts,
         effort_b=per_speed.joint_efforts - static.joint_efforts,
         effort_c=static.joint_efforts,
+        momentum_l=momentum(chain, q, dq)[1],
     )

@@ -98,6 +98,7 @@ def timing_limits(problem: PlanningProblem) -> Limits:
         max_acceleration=problem.path_parameter().max_acceleration,
         max_base_force=s.max_base_force if s.max_base_force > 0.0 else np.inf,
         max_base_moment=s.max_base_moment if s.max_base_moment > 0.0 else np.inf,
+        max_base_angular_momentum=s.max_base_angular_momentum if s.max_base_angular_momentum > 0.0 else np.inf,
         joint_velocity=chain.velocity_limits * inside,
         joint_acceleration=chain.acceleration_limits * inside,
         joint_effort=chain.effort_limits * inside,
@@ -168,7 +169,8 @@ def _binding(setup: _Setup, beta: np.ndarray) -> tuple[str, bool]:
     unit = setup.parameter.unit
     named = {"path acceleration": setup.parameter.bound,
              "base force": f"max_base_force {setup.limits.max_base_force:g} N",
-             "base moment": f"max_base_moment {setup.limits.max_base_moment:g} N m"}
+             "base moment": f"max_base_moment {setup.limits.max_base_moment:g} N m",
+             "base angular momentum": f"max_base_angular_momentum {setup.limits.max_base_angular_momentum:g} N m s"}
     what = named.get(label, f"{label} limit of {owner}")
     text = f"{ratio:.4g} x the {what} (at s = {where:.4g} {unit} of {setup.distance:.4g} {unit})"
     return text, label.startswith("joint")

@@ -155,6 +155,7 @@ class Limits:
     max_acceleration: float
     max_base_force: float = np.inf
     max_base_moment: float = np.inf
+    max_base_angular_momentum: float = np.inf  # on the arm's |L| about the base origin [N m s]
     joint_velocity: np.ndarray | None = None  # (m,), inf: none
     joint_acceleration: np.ndarray | None = None
     joint_effort: np.ndarray | None = None
@@ -162,7 +163,8 @@ class Limits:
 
 
 def build_bounds(coef: PathCoefficients, maps: SegmentMaps, limits: Limits) -> list:
-    """The limit rows along the grid: s̈, base force, base moment, joint speed, acceleration, effort."""
+    """The limit rows along the grid: s̈, base force, base moment, joint speed, acceleration, effort, and the
+    arm's angular momentum (|l|² β ≤ L², linear in β as a joint speed is)."""
     n = maps.left.shape[0]
     k = np.arange(n)
     bounds: list = []
@@ -196,6 +198,13 @@ def build_bounds(coef: PathCoefficients, maps: SegmentMaps, limits: Limits) -> l
             if keep.any():
                 bounds.append(SpeedBound("joint velocity", inner[keep], weight[keep],
                                          np.full(int(keep.sum()), vmax[j] ** 2), names=(names[j],) * int(keep.sum())))
+    if np.isfinite(limits.max_base_angular_momentum):
+        inner = np.arange(1, n)
+        weight = np.sum(coef.momentum_l[inner] ** 2, axis=1)
+        keep = weight > 0.0
+        if keep.any():
+            bounds.append(SpeedBound("base angular momentum", inner[keep], weight[keep],
+                                     np.full(int(keep.sum()), limits.max_base_angular_momentum ** 2)))
     return bounds
 
 

@@ -75,7 +75,7 @@ def cycloid_problem(problem: PlanningProblem, duration: float | None = None, lim
     """
     settings = replace(problem.settings, timing="cycloid")
     if not limits:
-        settings = replace(settings, max_base_force=0.0, max_base_moment=0.0)
+        settings = replace(settings, max_base_force=0.0, max_base_moment=0.0, max_base_angular_momentum=0.0)
     return replace(problem, settings=settings, timing_law=None,
                    duration=problem.duration if duration is None else float(duration))
 
