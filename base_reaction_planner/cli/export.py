@@ -94,21 +94,27 @@ def _vec(row) -> list[float]:
     return _plain(np.asarray(row, dtype=float))
 
 
+def _rows(values) -> list:
+    """An array as plain Python lists (:func:`_plain`), at once when every value is finite."""
+    values = np.asarray(values, dtype=float)
+    return values.tolist() if np.all(np.isfinite(values)) else _plain(values)
+
+
 def free_floating_to_dict(motion, base) -> dict:
     """A :class:`~base_reaction_planner.core.spacecraft.free_floating.FreeFloatingMotion` as JSON-ready values."""
     angle, axis = motion.attitude_change
     return {
-        "base_position": _plain(motion.base_position),
-        "base_orientation": _plain(matrix_quaternion(motion.base_rotation)),
-        "tool_position": _plain(motion.tool_position),
-        "line_deviation": _plain(motion.line_deviation),
+        "base_position": _rows(motion.base_position),
+        "base_orientation": _rows(matrix_quaternion(motion.base_rotation)),
+        "tool_position": _rows(motion.tool_position),
+        "line_deviation": _rows(motion.line_deviation),
         "attitude_change": _plain(angle),
         "attitude_axis": _vec(axis),
         "position_drift": _plain(motion.position_drift),
         "max_line_deviation": _plain(motion.max_line_deviation),
         "goal_miss": _plain(motion.goal_miss),
         "base": {"mass": _plain(base.mass), "center_of_mass": _vec(base.center_of_mass),
-                 "inertia": _plain(base.inertia)},
+                 "inertia": _rows(base.inertia)},
     }
 
 
@@ -116,16 +122,11 @@ def plan_to_dict(plan, free_floating=None, base=None) -> dict:
     """The plan as a JSON-serialisable dict (shape in the module docstring); ``free_floating`` (with its
     ``base`` body): the free-floating prediction, if made."""
     problem = plan.problem
-    t = np.asarray(plan.time, dtype=float)
-    points = [
-        {"t": _plain(t[k]), "positions": _vec(plan.positions[k]), "velocities": _vec(plan.velocities[k]),
-         "accelerations": _vec(plan.accelerations[k])}
-        for k in range(t.size)
-    ]
-    wrench = [
-        {"t": _plain(t[k]), "force": _vec(plan.base_force[k]), "torque": _vec(plan.base_moment[k])}
-        for k in range(t.size)
-    ]
+    t = _rows(plan.time)
+    points = [{"t": tk, "positions": q, "velocities": qd, "accelerations": qdd}
+              for tk, q, qd, qdd in zip(t, _rows(plan.positions), _rows(plan.velocities), _rows(plan.accelerations))]
+    wrench = [{"t": tk, "force": f, "torque": n}
+              for tk, f, n in zip(t, _rows(plan.base_force), _rows(plan.base_moment))]
     jumps = [
         {"t": _plain(j.time), "velocity_before": _vec(j.velocity_before), "velocity_after": _vec(j.velocity_after),
          "impulse_force": _vec(j.impulse_force), "impulse_moment": _vec(j.impulse_moment)}
@@ -151,17 +152,28 @@ def plan_to_dict(plan, free_floating=None, base=None) -> dict:
         "notes": [str(n) for n in plan.notes],
         "weights": {"force": _plain(plan.weights.force), "moment": _plain(plan.weights.moment)},
         "jumps": jumps,
-        "momentum": [{"t": _plain(t[k]), "linear": _vec(plan.linear_momentum[k]),
-                      "angular": _vec(plan.angular_momentum[k])} for k in range(t.size)],
+        "momentum": [{"t": tk, "linear": p, "angular": ang}
+                     for tk, p, ang in zip(t, _rows(plan.linear_momentum), _rows(plan.angular_momentum))],
         "free_floating": None if free_floating is None else free_floating_to_dict(free_floating, base),
     }
 
 
 def write_json(plan, path, free_floating=None, base=None) -> Path:
-    """Write :func:`plan_to_dict` of ``plan`` to ``path`` (strict JSON, no NaN); returns the path."""
+    """Write :func:`plan_to_dict` of ``plan`` to ``path`` (strict JSON, no NaN); returns the path.
+
+    One key per line, and one element per line of the per-sample lists (points, base_wrench, jumps, momentum): json's
+    compiled encoder writes each line (with ``indent`` json encodes in Python, a second per 3,000 samples).
+    """
     path = Path(path)
-    text = json.dumps(plan_to_dict(plan, free_floating, base), indent=1, allow_nan=False)
-    path.write_text(text + "\n")
+    dump = json.JSONEncoder(allow_nan=False, separators=(", ", ": ")).encode
+    lines = []
+    for key, value in plan_to_dict(plan, free_floating, base).items():
+        if key in ("points", "base_wrench", "jumps", "momentum") and value:
+            body = ",\n  ".join(dump(item) for item in value)
+            lines.append(f"{dump(key)}: [\n  {body}\n ]")
+        else:
+            lines.append(f"{dump(key)}: {dump(value)}")
+    path.write_text("{\n " + ",\n ".join(lines) + "\n}\n")
     return path
 
 
@@ -219,8 +231,7 @@ def write_csv(plan, path, free_floating=None) -> Path:
         *floating,
     ])
     with path.open("w", newline="") as stream:
-        writer = csv.writer(stream)
-        writer.writerow(csv_header(plan, free_floating is not None))
-        for row in table:
-            writer.writerow([repr(float(x)) for x in row])
+        csv.writer(stream).writerow(csv_header(plan, free_floating is not None))
+        # numbers need no quoting: one join per row (csv.writer's own line ending, \r\n)
+        stream.write("".join(",".join(map(repr, row)) + "\r\n" for row in table.tolist()))
     return path

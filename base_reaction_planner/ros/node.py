@@ -71,7 +71,8 @@ from sensor_msgs.msg import JointState
 from base_reaction_planner import parameters
 from base_reaction_planner.core import cancellation, planner
 from base_reaction_planner.core.errors import PlanningCancelled, PlanningError
-from base_reaction_planner.core.model import compiled, joint_limits
+from base_reaction_planner.core.model import joint_limits
+from base_reaction_planner.core.warm_up import warm_up
 from base_reaction_planner.ros import conversions as conv
 from base_reaction_planner.ros.parameter_declarations import (
     joint_limit_descriptor,
@@ -151,12 +152,31 @@ class PlannerNode(Node):
             PLAYBACK_PERIOD, self._on_playback_tick, callback_group=self._playback_group, autostart=False)
         self._service = self.create_service(
             PlanPointToPoint, SERVICE_NAME, self._serve, callback_group=self._service_group)
+        self._warm_up_thread = threading.Thread(target=self._warm_up, name='warm_up', daemon=True)
+        self._warm_up_thread.start()
         params = self._configuration.params
         self.get_logger().info(parameters.model_summary(params, self._configuration.chain))
         self.get_logger().info(
             f"ready: service {self.resolve_service_name(SERVICE_NAME)}, topic {self.resolve_topic_name(WRENCH_TOPIC)} "
             f"({params['wrench_publish_mode']}), methods {', '.join(planner.METHODS)}, "
             f"default {params['method']}/{params['cost']}; requests are queued")
+
+    def kernels_loaded(self, timeout: float | None = None) -> bool:
+        """Whether the background loading of the compiled kernels has ended (waiting up to ``timeout`` s)."""
+        self._warm_up_thread.join(timeout)
+        return not self._warm_up_thread.is_alive()
+
+    def _warm_up(self) -> None:
+        """Load the compiled kernels (core.warm_up) in the background, so that the first request does not."""
+        try:
+            seconds = warm_up()
+            if seconds:
+                self.get_logger().debug(f'compiled kernels loaded in {seconds:.2f} s')
+        except Exception as exc:  # noqa: BLE001 - never fatal: the first request then loads them itself
+            try:
+                self.get_logger().warning(f'loading the compiled kernels failed: {exc}')
+            except Exception:  # noqa: BLE001 - the node may be gone already
+                pass
 
     # ------------------------------------------------------------ parameters
 
@@ -415,13 +435,12 @@ class PlannerNode(Node):
             self._playback = None  # a new plan stops the previous playback
             # taken under the lock: no sample of the old playback is stamped after it
             start_ns = self.get_clock().now().nanoseconds
-            messages = conv.restamp(wrenches, start_ns)
             if mode == 'burst':
-                for msg in messages:
+                for msg in conv.restamp(wrenches, start_ns):
                     self._wrench_publisher.publish(msg)
                 return
             offsets = [conv.nanoseconds_of(w.header.stamp) for w in wrenches]
-            self._playback = _Playback(messages, offsets, start_ns)
+            self._playback = _Playback(list(wrenches), offsets, start_ns)  # each stamped when it is due
             self._playback_timer.reset()
         self._publish_due(from_tick=False)
         executor = self.executor
@@ -435,7 +454,8 @@ class PlannerNode(Node):
             if playback is not None:
                 elapsed = self.get_clock().now().nanoseconds - playback.start_ns
                 while playback.index < len(playback.messages) and playback.offsets_ns[playback.index] <= elapsed:
-                    self._wrench_publisher.publish(playback.messages[playback.index])
+                    self._wrench_publisher.publish(conv.restamp([playback.messages[playback.index]],
+                                                                playback.start_ns)[0])
                     playback.index += 1
                 if playback.index >= len(playback.messages):
                     self._playback = None
@@ -505,7 +525,7 @@ def _serve_until(stop: threading.Event) -> int:
 
     try:
         started = time.monotonic()
-        if not stop.is_set() and compiled.warm_up():  # the first plan would load them: not cancellable
+        if not stop.is_set() and warm_up() > 0.0:  # the first plan would load them: not cancellable
             logger.info(f'compiled kernels loaded ({time.monotonic() - started:.2f} s)')
         if stop.is_set():
             return 0

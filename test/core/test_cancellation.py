@@ -21,6 +21,7 @@ import pytest
 from base_reaction_planner.core import cancellation, planner
 from base_reaction_planner.core.errors import InfeasibleTiming, PlanningCancelled, PlanningError
 from helpers.planning_fixtures import report_problem
+from helpers.space_arm import problem as space_arm_problem
 
 
 def test_check_outside_a_scope_and_under_a_live_token_does_nothing():
@@ -84,7 +85,8 @@ def test_a_token_cancelled_from_another_thread_stops_a_running_global_plan():
         with cancellation.scope(token):
             started.set()
             try:
-                planner.plan_with_baseline(report_problem(), "global", "combined")
+                planner.forget_weight_plans()  # a repeated request would reuse them: the plan must run
+                planner.plan_with_baseline(space_arm_problem(), "global", "combined")
                 outcome["result"] = "finished"
             except PlanningCancelled as exc:
                 outcome["stopped"], outcome["result"] = time.perf_counter(), str(exc)
@@ -92,7 +94,7 @@ def test_a_token_cancelled_from_another_thread_stops_a_running_global_plan():
     worker = threading.Thread(target=run)
     worker.start()
     assert started.wait(10.0)
-    time.sleep(0.3)  # the whole plan takes seconds: this is inside it
+    time.sleep(0.3)  # the space arm's combined plan takes seconds: this is inside it
     cancelled = time.perf_counter()
     token.cancel("test: stop")
     worker.join(timeout=60.0)
@@ -126,7 +128,7 @@ LOOPS = [
     ("global", {}, "solve_sqp"),  # the SQP iterations of a level
     ("global", {}, "solve_qp"),  # the active-set iterations of an SQP step's subproblem
     ("local", {}, "_optimise_steps"),  # the steps
-    ("report", {"report_step_solver": "hooke_jeeves"}, "hooke_jeeves"),  # the direct search of a step
+    ("report", {"report_step_solver": "hooke_jeeves"}, "_optimise_steps"),  # the steps (each search compiled)
     ("fixed", {"timing": "optimal"}, "solve_barrier"),  # the timing law's interior-point solver
 ]
 
@@ -137,6 +139,18 @@ def test_every_long_loop_checks_and_the_cancellation_reaches_the_caller(monkeypa
     with pytest.raises(PlanningCancelled, match=f"cancelled in {function}"):
         planner.plan(report_problem(**settings), method, "force")
     assert callers[-1] == function
+
+
+def test_the_direct_search_checks_on_the_numpy_path(monkeypatch):
+    """Without the compiled kernels a step's Hooke–Jeeves search runs in Python and checks per iteration (the
+    compiled search of a step takes milliseconds and is covered by the step loop's check)."""
+    from base_reaction_planner.core.model import compiled
+
+    monkeypatch.setenv(compiled.ENV, "0")
+    callers = _cancel_when_called_from(monkeypatch, "hooke_jeeves")
+    with pytest.raises(PlanningCancelled, match="cancelled in hooke_jeeves"):
+        planner.plan(report_problem(report_step_solver="hooke_jeeves"), "report", "force")
+    assert callers[-1] == "hooke_jeeves"
 
 
 @pytest.mark.parametrize("case", ["cycloid above max_base_force", "min_peak below the lowest peak"])

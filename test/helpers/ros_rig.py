@@ -65,9 +65,9 @@ def call_fresh(client, request, attempts: int = 3, timeout: float = TIMEOUT / 3)
 def compile_kernels() -> None:
     """Have the compiled kernels on disk before a ``planner_node`` process starts: it loads them before it serves,
     and compiling them (once per installation, tens of seconds) would otherwise happen in the child."""
-    from base_reaction_planner.core.model import compiled
+    from base_reaction_planner.core.warm_up import warm_up
 
-    compiled.warm_up()
+    warm_up()
 
 
 def unique_namespace(prefix: str = 'brp') -> str:
