@@ -499,7 +499,8 @@ class PlannerNode(Node):
             token.check()
             with cancellation.scope(token), progress.listening(listener) if listener else nullcontext():
                 resolved = conv.resolve_request(request, configuration, joint_state)
-                result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost)
+                result = planner.plan_with_baseline(resolved.problem, resolved.method, resolved.cost,
+                                                    configuration.base_body())
             conv.fill_response(response, resolved, result)
             executable, reasons = conv.executability(result.plan, resolved.problem.start_positions)
             self._last_plan = _LastPlan(response.trajectory, executable, '; '.join(reasons))
