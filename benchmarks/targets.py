@@ -6,6 +6,9 @@ machine that may be shared. "Before" is the measurement on this machine before t
 profile of the old layout, best of 3). The cases:
 
 * the report's arm (config/nasa_4dof.yaml): ``fixed``; ``local`` at a time step of 1 ms (1,500 steps);
+* the shipped 7-joint space arm, its default request: ``global`` for the moment case; ``combined`` with the
+  force and moment plans that give its weights (eq. 39), all three timed (the whole service call is
+  ``benchmarks/service_call.py``'s row);
 * the shipped 7-joint space arm with ``--duration 30 --max-acceleration 0.05`` (3,001 samples): ``pinv``
   (``fixed`` beside it);
 * the heavy station arm (config/station_arm_7dof.*, its default: 1.5 m in 30 s): ``pinv``; ``local``
@@ -13,8 +16,8 @@ profile of the old layout, best of 3). The cases:
   (the method itself: its plans break the arm's limits, the planner then refuses them); the command line's
   default run (every method and cost case, files and figures).
 
-The combined case is planned with the weights of the same method's force and moment plans (eq. 39), not
-counted in its time.
+Elsewhere the combined case is planned with the weights of the same method's force and moment plans (eq. 39),
+not counted in its time.
 """
 
 from __future__ import annotations
@@ -63,6 +66,14 @@ def rows(repeat: int):
     yield "report arm, fixed", "19-21 ms", cases.times(_plan(report, "fixed", "force"), max(repeat, 5)), 0.010, 1e-3
     fine = cases.problem("report", time_step=0.001)
     yield "report arm, local, time step 1 ms", "7.8 s", cases.times(_plan(fine, "local", "force"), repeat), 1.0, 1.0
+    space = cases.problem("space")
+    yield "space arm, global, moment", "2.7-2.8 s", cases.times(_plan(space, "global", "moment"), repeat), 1.0, 1.0
+
+    def combined_with_weights():
+        planner.plan(space, "global", "combined", weights=_weights(space, "global"))
+
+    yield "space arm, global, combined with its weights' plans", "4.2-4.6 s", \
+        cases.times(combined_with_weights, repeat), 3.0, 1.0
     long = cases.problem("space", duration=30.0, max_acceleration=0.05)
     yield "space arm, T 30 s (3,001 samples), pinv", "6.3-13 s", cases.times(_plan(long, "pinv", "force"), repeat), \
         0.3, 1.0
@@ -93,7 +104,7 @@ def main() -> int:
     print(f"machine: {cases.machine()}; load average {cases.load()} at the start")
     print(f"issue 17's targets: best of {args.repeat} (range min-max), in-process wall time; CPU best: the least "
           "CPU time of this process over the runs\n")
-    header = f"{'case':<44} {'before':>10} {'now: best':>10} {'range':>15} {'CPU best':>9} {'target':>8}  met"
+    header = f"{'case':<52} {'before':>10} {'now: best':>10} {'range':>15} {'CPU best':>9} {'target':>8}  met"
     print(header)
     print("-" * len(header))
     failed = 0
@@ -105,7 +116,7 @@ def main() -> int:
         failed += met == "NO"
         spread = f"{cases.spread(runs, unit)} {suffix}"
         cpu = "-" if "command line" in case else f"{min(runs.cpu) / unit:.3g} {suffix}"
-        print(f"{case:<44} {before:>10} {best:>10} {spread:>15} {cpu:>9} {target_text:>8}  {met}", flush=True)
+        print(f"{case:<52} {before:>10} {best:>10} {spread:>15} {cpu:>9} {target_text:>8}  {met}", flush=True)
     print(f"\nload average {cases.load()} at the end. report: the method's plans without the final limit check "
           "(on this arm they break the wrist roll's position limit, as on the space arm: refused as JOINT_LIMITS).")
     return 0
