@@ -49,9 +49,10 @@ DEFAULT_FOOTNOTE = (
     "(docs/reference-arm.md), not the report's data."
 )
 
-CASES = ("force", "moment", "combined")
-CASE_LABELS = {"force": "Case 1: min |F0|", "moment": "Case 2: min |N0|", "combined": "Case 3: combined (eq. 38)"}
-CASE_COLORS = {"force": "tab:blue", "moment": "tab:red", "combined": "tab:green"}
+CASES = ("force", "moment", "combined", "momentum")
+CASE_LABELS = {"force": "Case 1: min |F0|", "moment": "Case 2: min |N0|", "combined": "Case 3: combined (eq. 38)",
+               "momentum": "min |L| (momentum)"}
+CASE_COLORS = {"force": "tab:blue", "moment": "tab:red", "combined": "tab:green", "momentum": "tab:purple"}
 BASELINE_STYLES = {
     "fixed": {"color": "0.35", "linestyle": (0, (6, 3)), "linewidth": 1.4},
     "pinv": {"color": "0.6", "linestyle": (0, (2, 2)), "linewidth": 1.6},
@@ -391,7 +392,7 @@ def write_free_floating_figures(motions_by_method_and_case: dict, out_dir, footn
 
 
 TIMING_COLORS = {"cycloid": "0.35", "optimal": "tab:blue", "min_peak": "tab:red", "time_optimal": "tab:green"}
-_INTEGRAL_UNITS = {"force": "N² s", "moment": "N² m² s", "combined": "s"}
+_INTEGRAL_UNITS = {"force": "N² s", "moment": "N² m² s", "combined": "s", "momentum": "N² m² s³"}
 
 
 def timing_figure(plans_by_timing: dict, case: str, footnote: str = DEFAULT_FOOTNOTE) -> Figure:

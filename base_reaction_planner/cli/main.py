@@ -108,7 +108,9 @@ def build_parser(methods, costs, timings=()) -> argparse.ArgumentParser:
     parser.add_argument("--method", action="append", default=None, metavar="NAME",
                         help=f"planning method, repeatable or comma list (default: all: {', '.join(methods)})")
     parser.add_argument("--cost", action="append", default=None, metavar="CASE",
-                        help=f"cost case, repeatable or comma list (default: all: {', '.join(costs)})")
+                        help=f"cost case, repeatable or comma list: {', '.join(costs)} (default: the report's "
+                             "three, force, moment, combined; momentum is int |L|^2 dt, taken by global and answered "
+                             "by fixed and pinv)")
     parser.add_argument("--time-step", type=float, default=None, metavar="S",
                         help="optimisation step of the per-step methods [s] (default: config time_step)")
     parser.add_argument("--duration", type=float, default=None, metavar="S", help="motion time T [s]")
@@ -168,7 +170,7 @@ def _fmt(value: float, spec: str = ".3g") -> str:
     return "-" if value is None or not math.isfinite(value) else format(value, spec)
 
 
-INTEGRAL_UNITS = {"force": "N^2 s", "moment": "N^2 m^2 s", "combined": "s"}
+INTEGRAL_UNITS = {"force": "N^2 s", "moment": "N^2 m^2 s", "combined": "s", "momentum": "N^2 m^2 s^3"}
 
 COLUMNS = (
     ("method", "<"), ("cost", "<"),
@@ -354,13 +356,21 @@ def _plan_runs(problem, runs, costs, out_dir: Path, line, base=None):
         if line is not None and timing != "cycloid":
             line.note(f"{label}: planning under timing {timing}")
         timed = _timed(problem, timing)
+        wrench = tuple(c for c in costs if c != "momentum")
         try:
-            if "combined" in costs:
-                plans = planner.plan_cases(timed, method, tuple(costs))
+            if "combined" in wrench:
+                plans = planner.plan_cases(timed, method, wrench)
             else:
-                plans = {c: planner.plan(timed, method, c) for c in costs}
+                plans = {c: planner.plan(timed, method, c) for c in wrench}
         except PlanningError as exc:
             failures.append((label, exc.code, _one_line(exc)))
+            continue
+        if "momentum" in costs:  # not offered by every method and timing: its refusal leaves the other cases
+            try:
+                plans["momentum"] = planner.plan(timed, method, "momentum")
+            except PlanningError as exc:
+                failures.append((f"{label} (cost momentum)", exc.code, _one_line(exc)))
+        if not plans:
             continue
         results[label] = plans
         if base is not None:
@@ -421,13 +431,13 @@ def run(argv) -> int:
     from base_reaction_planner.cli.progress_line import ProgressLine  # noqa: PLC0415
     from base_reaction_planner.core import progress  # noqa: PLC0415
     from base_reaction_planner.core.checks import check_reach, limit_usage  # noqa: PLC0415
-    from base_reaction_planner.core.cost import COST_CASES  # noqa: PLC0415
+    from base_reaction_planner.core.cost import COST_CASES, WRENCH_COSTS  # noqa: PLC0415
     from base_reaction_planner.core.methods.registry import METHODS  # noqa: PLC0415
     from base_reaction_planner.core.timing.law import TIMING_LAWS  # noqa: PLC0415
 
     args = build_parser(METHODS, COST_CASES, TIMING_LAWS).parse_args(argv)
     methods = _names(args.method or list(METHODS), METHODS, "method")
-    costs = _names(args.cost or list(COST_CASES), COST_CASES, "cost")
+    costs = _names(args.cost or list(WRENCH_COSTS), COST_CASES, "cost")
     config_path, params = _read_parameters(args)
     timings = _names(args.timing, TIMING_LAWS, "timing") if args.timing else [params["timing"]]
     runs = _runs(args, methods, timings, args.quiet)

@@ -78,7 +78,8 @@ class PlanSummary:
     rms_force: float
     rms_moment: float
     cost_integral: float  # ∫B dt of the plan's own cost case
-    cost_integrals: dict  # ∫B dt per case: "force" [N² s], "moment" [N² m² s], "combined" [s] when weights known
+    cost_integrals: dict  # ∫B dt per case: "force" [N² s], "moment" [N² m² s], "momentum" [N² m² s³] (∫|L|² dt),
+    # "combined" [s] when its weights are known
     impulse_count: int
     max_impulse_force: float  # largest |−ΔP| of one jump [N s]
     max_impulse_moment: float  # largest |−ΔL₀| of one jump [N m s]
@@ -141,7 +142,7 @@ class Plan:
 
     def with_cost(self, cost: str, weights: CostWeights) -> "Plan":
         """The same motion judged by another cost case (for methods whose motion ignores the cost)."""
-        own = integrate(self.time, weights.evaluate(self.base_force, self.base_moment))
+        own = integrate(self.time, weights.evaluate(self.base_force, self.base_moment, self.angular_momentum))
         return replace(self, cost=cost, weights=weights, summary=replace(self.summary, cost_integral=own))
 
     def with_combined_integral(self, weights: CostWeights) -> "Plan":
@@ -234,7 +235,7 @@ def assemble(problem: PlanningProblem, method: str, objective: Objective, motion
     frames = chain_frames(problem.chain, q) if frames is None else frames
     linear_momentum, angular_momentum = momentum_of_motion(problem.chain, chain_rates(problem.chain, frames, qd))
     summary = summarise(problem, objective, motion, dyn.base_force, dyn.base_moment, frames, targets, started,
-                        evaluations, tuple(jumps), tuple(acceleration_steps))
+                        evaluations, tuple(jumps), tuple(acceleration_steps), angular_momentum)
     summary = replace(summary, peak_linear_momentum=float(np.max(np.linalg.norm(linear_momentum, axis=1))),
                       peak_angular_momentum=float(np.max(np.linalg.norm(angular_momentum, axis=1))))
     return Plan(
@@ -264,12 +265,15 @@ def assemble(problem: PlanningProblem, method: str, objective: Objective, motion
 
 def summarise(problem: PlanningProblem, objective: Objective, motion: JointMotion, force: np.ndarray,
               moment: np.ndarray, frames, targets: np.ndarray, started: float, evaluations: int,
-              jumps: tuple[Jump, ...], acceleration_steps: tuple[AccelerationStep, ...]) -> PlanSummary:
-    """The figures of merit of a sampled motion and its base wrench (F₀, N₀ (N, 3), base frame)."""
+              jumps: tuple[Jump, ...], acceleration_steps: tuple[AccelerationStep, ...],
+              angular_momentum: np.ndarray) -> PlanSummary:
+    """The figures of merit of a sampled motion, its base wrench (F₀, N₀ (N, 3), base frame) and the arm's angular
+    momentum L about the base origin (N, 3)."""
     t, qd = motion.time, motion.velocities
     fmag, nmag = np.linalg.norm(force, axis=1), np.linalg.norm(moment, axis=1)
     duration = float(t[-1] - t[0])
-    integrals = {"force": integrate(t, fmag**2), "moment": integrate(t, nmag**2)}
+    integrals = {"force": integrate(t, fmag**2), "moment": integrate(t, nmag**2),
+                 "momentum": integrate(t, np.sum(angular_momentum * angular_momentum, axis=1))}
     if objective.combined is not None:
         integrals["combined"] = integrate(t, objective.combined.evaluate(force, moment))
     jf = [float(np.linalg.norm(j.impulse_force)) for j in jumps]
@@ -279,7 +283,7 @@ def summarise(problem: PlanningProblem, objective: Objective, motion: JointMotio
         peak_moment=float(nmag.max()),
         rms_force=float(np.sqrt(integrals["force"] / duration)),
         rms_moment=float(np.sqrt(integrals["moment"] / duration)),
-        cost_integral=integrate(t, objective.weights.evaluate(force, moment)),
+        cost_integral=integrate(t, objective.weights.evaluate(force, moment, angular_momentum)),
         cost_integrals=integrals,
         impulse_count=len(jumps),
         max_impulse_force=max(jf, default=0.0),

@@ -36,6 +36,8 @@ from base_reaction_planner.core.checks import check_plan, validate
 from base_reaction_planner.core.cost import (
     COST_CASES,
     MOMENT,
+    MOMENTUM,
+    WRENCH_COSTS,
     CostWeights,
     Objective,
     case_weights,
@@ -173,7 +175,7 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = REQ
          weights: CostWeights | None = None) -> Plan:
     """Plan one motion.
 
-    ``cost`` is ``force``, ``moment`` or ``combined`` (eqs. 33–39). For
+    ``cost`` is ``force``, ``moment``, ``combined`` (eqs. 33–39) or ``momentum`` (∫|L|² dt). For
     ``combined`` without explicit ``weights`` the force and moment plans of the
     same method are made first to fix w₁, w₂ (eq. 39). Explicit ``weights``
     override the case's own.
@@ -188,8 +190,9 @@ def plan(problem: PlanningProblem, method: str = DEFAULT_METHOD, cost: str = REQ
     return _checked(problem, chosen, Objective(cost, weights))
 
 
-def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COST_CASES) -> dict[str, Plan]:
-    """Plans for several cost cases of one method, each summary carrying ∫B dt of all three cases.
+def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=WRENCH_COSTS) -> dict[str, Plan]:
+    """Plans for several cost cases of one method (by default the report's three), each summary carrying ∫B dt
+    of every case.
 
     The force and moment plans that fix the combined case's weights (eq. 39) are kept for the last few
     requests (:data:`WEIGHT_PLANS_KEPT`): the same request again reuses them.
@@ -212,6 +215,9 @@ def plan_cases(problem: PlanningProblem, method: str = DEFAULT_METHOD, cases=COS
             else:
                 spent += force.summary.planning_time + moment.summary.planning_time
             out["combined"] = replace(plan_c, summary=replace(plan_c.summary, planning_time=spent), notes=notes)
+    if "momentum" in cases:
+        out["momentum"] = (out["force"].with_cost("momentum", MOMENTUM) if cost_free(problem, method) else
+                           _checked(problem, chosen, Objective("momentum", MOMENTUM, combined)))
     return {case: out[case] for case in cases}
 
 

@@ -111,8 +111,8 @@ def test_all_cases_run_gives_one_row_and_two_files_per_run(figures_run):
     code, out, err, out_dir = figures_run
     assert code == 0, err
     rows = table_rows(out)
-    assert [r[:2] for r in rows] == [[m, c] for m in ("fixed", "local") for c in cost.COST_CASES]
-    for method, case in ((m, c) for m in ("fixed", "local") for c in cost.COST_CASES):
+    assert [r[:2] for r in rows] == [[m, c] for m in ("fixed", "local") for c in cost.WRENCH_COSTS]
+    for method, case in ((m, c) for m in ("fixed", "local") for c in cost.WRENCH_COSTS):
         assert (out_dir / f"{method}_{case}.csv").is_file()
         assert (out_dir / f"{method}_{case}.json").is_file()
 

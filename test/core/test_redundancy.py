@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from base_reaction_planner.core import planner
-from base_reaction_planner.core.cost import COST_CASES
+from base_reaction_planner.core.cost import WRENCH_COSTS
 from base_reaction_planner.core.errors import PlanningError, SingularPath
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import reference_arm as ref
@@ -223,7 +223,7 @@ def test_planning_from_a_singular_start_is_a_singular_path_error():
 METHODS = ("fixed", "pinv", "local", "report", "global")
 
 
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 @pytest.mark.parametrize("method", METHODS)
 def test_the_end_effector_acceleration_is_the_path_s_at_every_sample(method, case):
     plan = report_plan(method, case)

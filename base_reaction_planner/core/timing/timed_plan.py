@@ -24,7 +24,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from base_reaction_planner.core.cost import Objective
+from base_reaction_planner.core.cost import Objective, refuse_momentum
 from base_reaction_planner.core.errors import InfeasibleTiming, InvalidRequest
 from base_reaction_planner.core.methods.fixed import plan_fixed
 from base_reaction_planner.core.methods.integral.refinement import plan_global
@@ -118,6 +118,10 @@ def plan_timed(problem: PlanningProblem, method: str, objective: Objective) -> P
     if problem.path_parameter().length == 0.0:
         plan = plan_fixed(cycloid_problem(problem, limits=True), objective)
         return replace(plan, notes=plan.notes + (f"timing {timing}: a motion of zero length stays put",))
+    if timing in ("optimal", "min_peak"):
+        refuse_momentum(objective.weights, f"timing {timing!r}",
+                        "∫|L|² dt = ∫|l(s)|² √β ds is concave in the speed-law program's variable β = ṡ², so "
+                        "its convex program cannot minimise it (the max_base_angular_momentum limit it does keep)")
     if timing == "optimal" and method == "global":
         return _global_optimal(problem, objective, started)
     try:

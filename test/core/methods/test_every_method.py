@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from base_reaction_planner.core import planner
-from base_reaction_planner.core.cost import COST_CASES
+from base_reaction_planner.core.cost import WRENCH_COSTS
 from base_reaction_planner.core.errors import InvalidRequest
 from base_reaction_planner.core.model import kinematics as kin
 from base_reaction_planner.core.model import newton_euler as ne
@@ -33,7 +33,7 @@ from helpers.planning_fixtures import (
 
 METHODS = ("fixed", "pinv", "local", "report", "global")
 EXECUTABLE = ("fixed", "pinv", "local", "global")
-CASES = COST_CASES
+CASES = WRENCH_COSTS  # the report's cases (plan_cases); the momentum case: test_momentum_cost.py
 GRID = np.arange(round(REPORT_DURATION / SAMPLE_PERIOD) + 1) * SAMPLE_PERIOD
 
 
@@ -103,6 +103,8 @@ def test_summary_agrees_with_the_arrays(any_plan):
     assert s.rms_moment == pytest.approx(np.sqrt(trapezoid(t, n**2) / duration), rel=1e-12)
     assert s.cost_integrals["force"] == pytest.approx(trapezoid(t, f**2), rel=1e-12)
     assert s.cost_integrals["moment"] == pytest.approx(trapezoid(t, n**2), rel=1e-12)
+    angular = ne.momentum(any_plan.problem.chain, any_plan.positions, any_plan.velocities)[1]
+    assert s.cost_integrals["momentum"] == pytest.approx(trapezoid(t, np.sum(angular**2, axis=1)), rel=1e-12)
     assert s.cost_integral == pytest.approx(cost_of(any_plan, any_plan.weights), rel=1e-12)
     assert s.start_speed == pytest.approx(np.max(_speeds(any_plan)[0]), abs=1e-15)
     assert s.end_speed == pytest.approx(np.max(_speeds(any_plan)[-1]), abs=1e-15)
@@ -135,7 +137,7 @@ def test_plan_cases_carry_all_three_integrals(method):
     weights = plans["combined"].weights
     for case, plan in plans.items():
         assert plan.cost == case
-        assert set(plan.summary.cost_integrals) == {"force", "moment", "combined"}
+        assert set(plan.summary.cost_integrals) == {"force", "moment", "combined", "momentum"}
         assert plan.summary.cost_integrals["combined"] == pytest.approx(cost_of(plan, weights), rel=1e-12)
 
 

@@ -1,6 +1,6 @@
 """The global method's nonlinear program: the integral cost and the joint limits at the nodes.
 
-    min_Θ  J(Θ) = Σ_n w_n R_nᵀ Q R_n        (R = [F₀; N₀], Gauss–Legendre weights w_n)
+    min_Θ  J(Θ) = Σ_n w_n R_nᵀ Q R_n        (R = [F₀; N₀; L], Gauss–Legendre weights w_n)
     s.t.   lower ≤ q_j(t_n) ≤ upper,  |q̇_j(t_n)| ≤ v_j,  |q̈_j(t_n)| ≤ a_j,  |τ_j(t_n)| ≤ e_j
            for every joint j and node n (τ the joint efforts of Newton–Euler),
 
@@ -11,7 +11,12 @@ every instant, not only at the nodes, and a limit-riding arc is a run of
 control points on the bound rather than a spline bouncing off it at nodes.
 
 with q_r(t) the spline of :mod:`.basis` and everything else from the
-path (:mod:`.sensitivity`). A tiny regularisation ε Σ_n w_n |q̇_r(t_n)|² (ε of
+path (:mod:`.sensitivity`). L is the arm's angular momentum about the base
+origin (the ``momentum`` cost, weight w₃): L = A(q) q̇ from the q and q̇ among
+the outputs, its derivative dL/dz = ∂L/∂q dq/dz + A(q) dq̇/dz one complex step
+of :func:`...model.newton_euler.momentum` along (dq/dz, dq̇/dz) per column of
+z, batched over the nodes; its curvature enters as Gauss–Newton only
+(2 w₃ dLᵀdL), also in the "exact" Hessian. A tiny regularisation ε Σ_n w_n |q̇_r(t_n)|² (ε of
 order 1e-9 of J, see the planner) picks the least redundant motion among
 motions of equal cost: a joint that does not change the base reaction (a
 wrist roll whose body's centre of mass lies on its axis, for the force) then
@@ -23,7 +28,9 @@ Besides the joint limits the program may carry the optimiser's own bounds
 (:mod:`.default_bounds`: accelerations of redundant joints without a limit,
 and jerks, both on control points) and the base-wrench limits
 ``max_base_force``, ``max_base_moment`` as |F₀(t_n)|² ≤ F²max, |N₀(t_n)|² ≤
-N²max at every node (appended after the control-point rows).
+N²max at every node, and ``max_base_angular_momentum`` as |L(t_n)|² ≤ L²max
+(appended after the control-point rows, node-major, the limited ones of
+F₀, N₀, L in that order).
 """
 
 from __future__ import annotations
@@ -34,7 +41,8 @@ from base_reaction_planner.core.cost import CostWeights
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.methods.integral.basis import SplineBasis
 from base_reaction_planner.core.methods.integral.default_bounds import OptimiserBounds
-from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
+from base_reaction_planner.core.methods.integral.sensitivity import COMPLEX_STEP, PathSensitivity
+from base_reaction_planner.core.model.newton_euler import momentum
 from base_reaction_planner.core.solvers.sqp import EvaluationFailure
 
 JERK = 4  # the hull label of a jerk bound (0–3: position, velocity, acceleration, effort)
@@ -56,8 +64,8 @@ class IntegralProblem:
         self.r = len(sensitivity.red)
         self.qr0 = sensitivity.problem.start_positions[sensitivity.red]
         k = sensitivity.outputs_size
-        wrench = np.array([weights.force] * 3 + [weights.moment] * 3)
-        self.square_weights = quadrature[:, None] * wrench[None, :]  # (N, 6): J = Σ sw · y²
+        wrench = np.array([weights.force] * 3 + [weights.moment] * 3 + [weights.momentum] * 3)
+        self.square_weights = quadrature[:, None] * wrench[None, :]  # (N, 9): J = Σ sw · R², R = [F₀, N₀, L]
         self.regularisation = regularisation  # ε [cost units · s² / rad²]
         self.rate_weights = regularisation * quadrature  # (N,): ε w_n on |q̇_r|²
         margins = np.zeros((4, m)) if margins is None else np.asarray(margins, dtype=float).reshape(4, m)
@@ -71,10 +79,11 @@ class IntegralProblem:
         jerks = np.full(m, np.inf) if bounds is None else bounds.jerks
         self.hull, self.hull_bounds, self.hull_times, self.hull_labels = self._hull_constraints(upper, lower, jerks)
         settings = sensitivity.problem.settings
-        wrench_margins = np.zeros(2) if wrench_margins is None else np.asarray(wrench_margins, dtype=float)
-        limits = np.array([settings.max_base_force, settings.max_base_moment]) - wrench_margins
-        self.wrench_limited = np.flatnonzero(np.array([settings.max_base_force, settings.max_base_moment]) > 0.0)
-        self.wrench_limits = limits[self.wrench_limited]  # [N | N m], of |F₀| then |N₀| where limited
+        wrench_margins = np.zeros(3) if wrench_margins is None else np.asarray(wrench_margins, dtype=float)
+        given = np.array([settings.max_base_force, settings.max_base_moment, settings.max_base_angular_momentum])
+        self.wrench_limited = np.flatnonzero(given > 0.0)
+        self.wrench_limits = (given - wrench_margins)[self.wrench_limited]  # [N | N m | N m s] where limited
+        self.uses_momentum = weights.momentum > 0.0 or given[2] > 0.0  # whether L is needed at all
         for block in range(3):  # the redundant joints' q, q̇, q̈ are bounded through their control points
             rows = [6 + block * m + j for j in sensitivity.red]
             upper[rows], lower[rows] = np.inf, -np.inf
@@ -142,9 +151,28 @@ class IntegralProblem:
         return INSIDE + np.concatenate([((y[:, self.upper_rows] - self.upper[self.upper_rows]) / self.upper_scale).ravel(),
                                         ((self.lower[self.lower_rows] - y[:, self.lower_rows]) / self.lower_scale).ravel()])
 
-    def cost(self, y: np.ndarray) -> float:
-        """J of outputs y (without the regularisation)."""
-        return float(np.sum(self.square_weights * y[:, :6] ** 2))
+    def reactions(self, y: np.ndarray) -> np.ndarray:
+        """R = [F₀, N₀, L] (N, 9) of outputs y; L (the arm's angular momentum about the base origin, from the
+        outputs' q and q̇) zero where neither the cost nor a limit needs it."""
+        m = self.m
+        angular = (momentum(self.sens.chain, y[:, 6:6 + m], y[:, 6 + m:6 + 2 * m])[1] if self.uses_momentum else
+                   np.zeros((y.shape[0], 3)))
+        return np.hstack([y[:, :6], angular])
+
+    def reaction_derivatives(self, y: np.ndarray, dy: np.ndarray) -> np.ndarray:
+        """dR/dz (N, 9, 3r): dy's F₀, N₀ rows and dL/dz, a complex step of L(q, q̇) along (dq/dz, dq̇/dz)."""
+        n, _, z = dy.shape
+        if not self.uses_momentum:
+            return np.concatenate([dy[:, :6], np.zeros((n, 3, z))], axis=1)
+        m, h = self.m, COMPLEX_STEP
+        q = (y[:, None, 6:6 + m] + 1j * h * np.swapaxes(dy[:, 6:6 + m], 1, 2)).reshape(n * z, m)
+        qd = (y[:, None, 6 + m:6 + 2 * m] + 1j * h * np.swapaxes(dy[:, 6 + m:6 + 2 * m], 1, 2)).reshape(n * z, m)
+        angular = momentum(self.sens.chain, q, qd)[1].imag.reshape(n, z, 3) / h
+        return np.concatenate([dy[:, :6], np.swapaxes(angular, 1, 2)], axis=1)
+
+    def cost(self, reactions: np.ndarray) -> float:
+        """J of the reactions R = [F₀, N₀, L] (:meth:`reactions`; without the regularisation)."""
+        return float(np.sum(self.square_weights * reactions ** 2))
 
     def _regularisation(self, x: np.ndarray) -> float:
         qdr = self.basis.rates @ np.asarray(x, dtype=float).reshape(self.basis.size, self.r)
@@ -152,19 +180,21 @@ class IntegralProblem:
 
     def values(self, x: np.ndarray) -> tuple[float, np.ndarray]:
         y, _ = self.outputs(x)
-        return self.cost(y) + self._regularisation(x), self._all_constraints(y, x)
+        reactions = self.reactions(y)
+        return self.cost(reactions) + self._regularisation(x), self._all_constraints(y, reactions, x)
 
-    def _wrench_constraints(self, y: np.ndarray) -> np.ndarray:
-        """c ≤ 0 of the base-wrench limits, |R|²/R²max − 1, node-major ((N, limited) flattened)."""
+    def _wrench_constraints(self, reactions: np.ndarray) -> np.ndarray:
+        """c ≤ 0 of the base-wrench and momentum limits, |R|²/R²max − 1, node-major ((N, limited) flattened)."""
         if not self.wrench_limited.size:
             return np.zeros(0)
-        squares = np.stack([np.sum(y[:, 0:3] ** 2, axis=1), np.sum(y[:, 3:6] ** 2, axis=1)], axis=1)
+        squares = np.sum(reactions.reshape(-1, 3, 3) ** 2, axis=2)  # (N, 3): |F₀|², |N₀|², |L|²
         return (INSIDE + squares[:, self.wrench_limited] / self.wrench_limits**2 - 1.0).ravel()
 
-    def _all_constraints(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """c ≤ 0: node rows (upper, then lower), then the control-point rows, then the base-wrench rows."""
+    def _all_constraints(self, y: np.ndarray, reactions: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """c ≤ 0: node rows (upper, then lower), then the control-point rows, then the base-wrench and momentum
+        rows."""
         return np.concatenate([self._constraints(y), self.hull @ x - self.hull_bounds + INSIDE,
-                               self._wrench_constraints(y)])
+                               self._wrench_constraints(reactions)])
 
     @property
     def node_rows(self) -> int:
@@ -176,7 +206,7 @@ class IntegralProblem:
         return multipliers[self.node_rows:self.node_rows + self.hull.shape[0]]
 
     def wrench_multipliers(self, multipliers: np.ndarray) -> np.ndarray:
-        """(N, limited): the base-wrench rows' part of a multiplier vector."""
+        """(N, limited): the base-wrench and momentum rows' part of a multiplier vector."""
         start = self.node_rows + self.hull.shape[0]
         return multipliers[start:].reshape(self.sens.t.size, self.wrench_limited.size)
 
@@ -192,18 +222,19 @@ class IntegralProblem:
         except PlanningError as exc:
             raise EvaluationFailure(str(exc)) from exc
         self.evaluated = {x.tobytes(): (y, q)}
+        reactions, d_reactions = self.reactions(y), self.reaction_derivatives(y, dy)
         n, k = y.shape
         r = self.r
         # ∂/∂y of L per node: 2 sw y on the wrench rows, ±μ on the limit rows
         weights = np.zeros((n, k))
-        weights[:, :6] = 2.0 * self.square_weights * y[:, :6]
+        weights[:, :6] = 2.0 * self.square_weights[:, :6] * y[:, :6]
         nu, nl = n * self.upper_rows.size, n * self.lower_rows.size
         mu = np.zeros(nu + nl) if multipliers is None else np.asarray(multipliers, dtype=float)[:nu + nl]
         weights[:, self.upper_rows] += mu[:nu].reshape(n, -1) / self.upper_scale
         weights[:, self.lower_rows] -= mu[nu:].reshape(n, -1) / self.lower_scale
-        gradient_z = np.einsum("nki,nk->ni", dy[:, :6], weights[:, :6])
+        gradient_z = np.einsum("nki,nk->ni", d_reactions, 2.0 * self.square_weights * reactions)
         gradient_z[:, r:2 * r] += 2.0 * self.rate_weights[:, None] * qdr
-        gauss_newton = 2.0 * np.einsum("nki,nk,nkj->nij", dy[:, :6], self.square_weights, dy[:, :6])
+        gauss_newton = 2.0 * np.einsum("nki,nk,nkj->nij", d_reactions, self.square_weights, d_reactions)
         rate_block = np.arange(r, 2 * r)
         gauss_newton[:, rate_block, rate_block] += 2.0 * self.rate_weights[:, None]
         if self.wrench_limited.size and multipliers is not None:  # ν (|R|²/R²max − 1): 2ν/R²max (dRᵀdR + R·d²R)
@@ -212,31 +243,33 @@ class IntegralProblem:
             scaled = self.wrench_multipliers(np.asarray(multipliers, dtype=float)) / self.wrench_limits**2
             for column, which in enumerate(self.wrench_limited):
                 rows = slice(3 * which, 3 * which + 3)
-                gauss_newton += 2.0 * scaled[:, column, None, None] * np.einsum("nki,nkj->nij", dy[:, rows],
-                                                                                 dy[:, rows])
-                if exact:
+                gauss_newton += 2.0 * scaled[:, column, None, None] * np.einsum("nki,nkj->nij", d_reactions[:, rows],
+                                                                                 d_reactions[:, rows])
+                if exact and which < 2:  # L is not among y: its own curvature stays out (Gauss–Newton only)
                     weights[:, rows] += 2.0 * scaled[:, column, None] * y[:, rows]
         if exact:
             gauss_newton = gauss_newton + self.sens.curvature(qr, qdr, qddr, weights, dy)
         per_node = gauss_newton.reshape(n, 3, r, 3, r)
         grad = self.basis.gradient(gradient_z.reshape(n, 3, r))
         hess = self.basis.hessian(per_node)
-        c = self._all_constraints(y, x)
+        c = self._all_constraints(y, reactions, x)
         node_count = self.node_rows
         near = np.flatnonzero(c[:node_count] >= -SCREEN)  # (c relative to the limit)
         hull_count = self.hull.shape[0]
         wrench_near = np.flatnonzero(c[node_count + hull_count:] >= -SCREEN)
         index = np.concatenate([near, node_count + np.arange(hull_count), node_count + hull_count + wrench_near])
-        rows = np.vstack([self._constraint_jacobian(dy, near), self.hull, self._wrench_jacobian(y, dy, wrench_near)])
-        return self.cost(y) + self._regularisation(x), grad, hess, c, (index, rows)
+        rows = np.vstack([self._constraint_jacobian(dy, near), self.hull,
+                          self._wrench_jacobian(reactions, d_reactions, wrench_near)])
+        return self.cost(reactions) + self._regularisation(x), grad, hess, c, (index, rows)
 
     def _wrench_jacobian(self, y: np.ndarray, dy: np.ndarray, flat: np.ndarray) -> np.ndarray:
-        """∇c of the base-wrench rows ``flat`` (indices into their node-major block), (M, size·r)."""
+        """∇c of the base-wrench and momentum rows ``flat`` (indices into their node-major block), (M, size·r),
+        from R (N, 9) = ``y`` and dR/dz = ``dy``."""
         if not flat.size:
             return np.zeros((0, self.size))
         node, column = np.divmod(flat, self.wrench_limited.size)
         which = self.wrench_limited[column]
-        rows = 3 * which[:, None] + np.arange(3)[None, :]  # (M, 3): the rows of F₀ or N₀
+        rows = 3 * which[:, None] + np.arange(3)[None, :]  # (M, 3): the rows of F₀, N₀ or L
         values = y[node[:, None], rows]  # (M, 3)
         d = np.einsum("ka,kai->ki", values, dy[node[:, None], rows]) * (2.0 / self.wrench_limits[column] ** 2)[:, None]
         d = d.reshape(flat.size, 3, self.r)

@@ -30,7 +30,10 @@ optimiser's default acceleration bounds (:mod:`.default_bounds`), so that
 the optimum exists and the output grid resolves it; where it still does not
 (:func:`...checks.grid.worst_interval`), the problem is solved once more
 with their jerk bounded too. The base-wrench limits (``max_base_force``,
-``max_base_moment``) are constraints at every node. The steps of the joint
+``max_base_moment``) and the momentum limit (``max_base_angular_momentum``)
+are constraints at every node, moved in like the joint limits where the
+output grid overshoots them. The ``momentum`` cost (∫|L|² dt) is J with
+w₃ = 1 (:mod:`.objective`). The steps of the joint
 accelerations from rest at t = 0 and back to rest after T (free end
 accelerations) are declared in the plan (:func:`...plan.rest_steps`).
 """
@@ -53,7 +56,7 @@ from base_reaction_planner.core.methods.integral.default_bounds import (
 )
 from base_reaction_planner.core.methods.integral.objective import JERK, IntegralProblem
 from base_reaction_planner.core.methods.integral.sensitivity import PathSensitivity
-from base_reaction_planner.core.model.newton_euler import inverse_dynamics
+from base_reaction_planner.core.model.newton_euler import inverse_dynamics, momentum
 from base_reaction_planner.core.plan import JointMotion, Plan, assemble
 from base_reaction_planner.core.problem import PlanningProblem
 from base_reaction_planner.core.solvers.sqp import (
@@ -237,16 +240,18 @@ def _on_grid(problem: PlanningProblem, nlp: IntegralProblem, x: np.ndarray):
 def _overshoot(problem: PlanningProblem, q: np.ndarray, qd: np.ndarray,
                qdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """How far samples exceed each joint's position, velocity, acceleration and effort limits, (4, m), and the
-    base-wrench limits |F₀|, |N₀|, (2,) (0 where not, and where a limit is 0: none)."""
+    base-wrench and momentum limits |F₀|, |N₀|, |L|, (3,) (0 where not, and where a limit is 0: none)."""
     chain, settings = problem.chain, problem.settings
     dyn = inverse_dynamics(chain, q, qd, qdd)
     position = np.maximum(np.max(chain.lower_limits - q, axis=0), np.max(q - chain.upper_limits, axis=0))
     velocity = np.max(np.abs(qd), axis=0) - chain.velocity_limits
     acceleration = np.max(np.abs(qdd), axis=0) - chain.acceleration_limits
     effort = np.max(np.abs(dyn.joint_efforts), axis=0) - chain.effort_limits
-    wrench = np.zeros(2)
+    wrench = np.zeros(3)
+    angular = momentum(chain, q, qd)[1] if settings.max_base_angular_momentum > 0.0 else None
     for i, (limit, values) in enumerate(((settings.max_base_force, dyn.base_force),
-                                         (settings.max_base_moment, dyn.base_moment))):
+                                         (settings.max_base_moment, dyn.base_moment),
+                                         (settings.max_base_angular_momentum, angular))):
         if limit > 0.0:
             wrench[i] = max(float(np.max(np.linalg.norm(values, axis=1))) - limit, 0.0)
     return np.maximum(np.vstack([position, velocity, acceleration, effort]), 0.0), wrench
@@ -278,7 +283,8 @@ def _active_limits(nlp: IntegralProblem, result: SQPResult) -> list[str]:
         hit = np.flatnonzero(wrench[:, column] > 1e-12 * max(1.0, abs(result.f)))
         if hit.size:
             t = nlp.sens.t[hit]
-            out[("base", ("max_base_force |F0|", "max_base_moment |N0|")[which], "upper")] = (t.min(), t.max())
+            name = ("max_base_force |F0|", "max_base_moment |N0|", "max_base_angular_momentum |L|")[which]
+            out[("base", name, "upper")] = (t.min(), t.max())
     return [f"{j} {qty} ({side}) at t = {lo:.3g}–{hi:.3g} s" for (j, qty, side), (lo, hi) in sorted(out.items())]
 
 
@@ -376,7 +382,7 @@ def _plan_global(problem: PlanningProblem, objective: Objective, starts, held_st
     nlp, result = final.nlp, final.result
     notes = []
     t, q, qd, qdd = _on_grid(problem, nlp, result.x)
-    margins, wrench_margins = np.zeros((4, chain.dof)), np.zeros(2)
+    margins, wrench_margins = np.zeros((4, chain.dof)), np.zeros(3)
     for _ in range(LIMIT_TIGHTENINGS):  # limits hold at the nodes; make them hold on the output grid too
         excess, wrench_excess = _overshoot(problem, q, qd, qdd)
         if not (np.any(excess > 0.0) or np.any(wrench_excess > 0.0)) or result.violation > SQP.constraint_tolerance:

@@ -26,7 +26,7 @@ from math import comb
 import numpy as np
 
 from base_reaction_planner.core import cancellation, progress
-from base_reaction_planner.core.cost import CostWeights, Objective
+from base_reaction_planner.core.cost import CostWeights, Objective, refuse_momentum
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.methods.stepwise import compiled_search
 from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
@@ -510,6 +510,9 @@ def _acceleration_step_note(steps_q: tuple[AccelerationStep, ...]) -> str:
 
 def plan_stepwise(problem: PlanningProblem, objective: Objective, method: str) -> Plan:
     """Plan with the per-step scheme; ``method`` is ``"report"`` or ``"local"``."""
+    refuse_momentum(objective.weights, f"method {method!r}",
+                    "its step optimisers (NumPy and compiled) minimise B at each step's end from the base wrench "
+                    "they evaluate there, and the arm's momentum is not among what they evaluate")
     started = time.perf_counter()
     path = problem.path()
     resolver = problem.resolver()

@@ -132,3 +132,83 @@ def test_only_constraints_near_their_limit_enter_the_subproblems():
     far = np.setdiff1d(np.arange(nodes), near)
     assert np.all(c[far] < -objective.SCREEN)
     assert rows.shape == (index.size, x.size)
+
+
+def _momentum_nlp(name: str, limit: float = 0.0) -> IntegralProblem:
+    """The NLP with the momentum term in J (w₃) and, with ``limit`` [N m s], the |L|² ≤ L²max rows."""
+    import dataclasses
+
+    problem = PROBLEMS[name](ik_tolerance=1e-13)
+    problem = dataclasses.replace(problem, settings=dataclasses.replace(problem.settings,
+                                                                         max_base_angular_momentum=limit))
+    timing = problem.path().timing
+    nodes, quadrature = gauss_nodes(knot_times(timing, 8), 2)
+    basis = SplineBasis.build(nodes, knot_times(timing, 4), zero_end_acceleration=False)
+    return IntegralProblem(PathSensitivity(problem, nodes), basis, CostWeights(1.0 / 77.0, 1.0 / 109.0, 1.0 / 3.0),
+                           quadrature, regularisation=0.5)
+
+
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+def test_momentum_and_its_derivative_are_the_arms_and_equal_differences(name):
+    """L at the nodes is newton_euler.momentum of the nodes' (q, q̇); dL/dz (complex step along dq/dz, dq̇/dz)
+    equals central differences with IK re-solved."""
+    from base_reaction_planner.core.model.newton_euler import momentum
+
+    nlp = _momentum_nlp(name)
+    qr, qdr, qddr = nlp.motion(_point(nlp, 6))
+    y, dy, q = nlp.sens.first_order(qr, qdr, qddr)
+    m = nlp.m
+    reactions = nlp.reactions(y)
+    np.testing.assert_array_equal(reactions[:, :6], y[:, :6])
+    np.testing.assert_allclose(reactions[:, 6:], momentum(nlp.sens.chain, q, y[:, 6 + m:6 + 2 * m])[1], rtol=1e-12)
+    assert np.max(np.abs(reactions[:, 6:])) > 0.0
+    d = nlp.reaction_derivatives(y, dy)[:, 6:]
+    r = nlp.r
+    for block, state in enumerate((qr, qdr, qddr)):
+        for i in range(r):
+            h = 1e-6
+            step = np.zeros_like(state)
+            step[:, i] = h
+            args = [qr, qdr, qddr]
+            args[block] = state + step
+            plus = nlp.reactions(nlp.sens.outputs(*args)[0])[:, 6:]
+            args[block] = state - step
+            minus = nlp.reactions(nlp.sens.outputs(*args)[0])[:, 6:]
+            fd = (plus - minus) / (2 * h)
+            exact = d[:, :, block * r + i]
+            scale = np.max(np.abs(d[:, :, :]), axis=(0, 2)) + 1e-12
+            assert np.max(np.abs(exact - fd) / scale) <= 1e-6, (block, i)
+    assert np.all(d[:, :, 2 * r:] == 0.0)  # L depends on q, q̇ only: not on q̈_r
+
+
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+def test_momentum_cost_gradient_and_limit_rows_equal_differences(name, monkeypatch):
+    """∇J with w₃|L|² in J, and ∇c of the |L|² ≤ L²max rows, against central differences; the Hessian's L part
+    is Gauss–Newton (2 w₃ dLᵀdL): the exact Hessian of a J with w₃ only differs from differences by L·d²L."""
+    monkeypatch.setattr(objective, "SCREEN", 1e9)
+    probe = _momentum_nlp(name)
+    x = _point(probe, 7)
+    peak = float(np.max(np.linalg.norm(probe.reactions(probe.outputs(x)[0])[:, 6:], axis=1)))
+    nlp = _momentum_nlp(name, limit=0.9 * peak)  # some rows violated, every row present (SCREEN)
+    f, g, _, c, (index, jac) = nlp.derivatives(x, None, exact=False)
+    rows = nlp.sens.t.size
+    assert nlp.wrench_limited.tolist() == [2] and c.size >= rows
+    momentum_rows = np.arange(c.size - rows, c.size)
+    assert np.isin(momentum_rows, index).all()
+    assert np.any(c[momentum_rows] > 0.0) and np.any(c[momentum_rows] < 0.0)
+    h = 1e-6
+    g_fd = np.zeros_like(g)
+    jac_fd = np.zeros((c.size, x.size))
+    for k in range(x.size):
+        e = np.zeros_like(x)
+        e[k] = h
+        (fp, cp), (fm, cm) = nlp.values(x + e), nlp.values(x - e)
+        g_fd[k] = (fp - fm) / (2 * h)
+        jac_fd[:, k] = (cp - cm) / (2 * h)
+    assert np.max(np.abs(g - g_fd)) <= 1e-6 * np.max(np.abs(g))
+    position = {row: i for i, row in enumerate(index)}
+    mine = jac[[position[row] for row in momentum_rows]]
+    assert np.max(np.abs(mine - jac_fd[momentum_rows])) <= 1e-6 * np.max(np.abs(mine))
+    without = _momentum_nlp(name)
+    without.square_weights[:, 6:] = 0.0  # J without w₃: the L term is what moved the gradient
+    assert np.max(np.abs(without.derivatives(x, None, exact=False)[1] - g)) > 1e-3 * np.max(np.abs(g))

@@ -15,7 +15,7 @@ import pytest
 
 from base_reaction_planner import parameters
 from base_reaction_planner.core import planner
-from base_reaction_planner.core.cost import COST_CASES, FORCE, MOMENT, Objective
+from base_reaction_planner.core.cost import FORCE, MOMENT, WRENCH_COSTS, Objective
 from base_reaction_planner.core.errors import InvalidStartState, JointLimitViolation, PlanningError
 from base_reaction_planner.core.methods.integral import refinement as global_planner
 from base_reaction_planner.core.model import reference_arm as ref
@@ -62,7 +62,7 @@ def test_global_is_the_default_method():
     assert parameters.defaults()["method"] == "global"
 
 
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 def test_global_is_at_rest_at_both_ends(case):
     plan = report_plan("global", case)
     assert np.max(np.abs(plan.velocities[0])) <= 1e-12
@@ -70,7 +70,7 @@ def test_global_is_at_rest_at_both_ends(case):
     assert plan.executable and plan.jumps == ()
 
 
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 def test_global_tracks_the_line_and_its_wrench_is_the_rnea(case):
     plan = report_plan("global", case)
     assert tracking_error(plan) <= 1e-9
@@ -78,7 +78,7 @@ def test_global_tracks_the_line_and_its_wrench_is_the_rnea(case):
 
 
 @pytest.mark.parametrize("baseline", BASELINES)
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 def test_global_is_no_worse_than_the_baselines(case, baseline, local_under_global_combined_weights):
     weights = _weights(case)
     glob = report_plan("global", case)
@@ -91,7 +91,7 @@ def test_global_is_no_worse_than_the_baselines(case, baseline, local_under_globa
     assert j_global <= j_other * (1 + 1e-9), (j_global, j_other)
 
 
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 def test_refinement_converged(case):
     plan = report_plan("global", case)
     history = _history(plan)
@@ -106,7 +106,7 @@ def test_refinement_converged(case):
     assert plan.summary.cost_integral == pytest.approx(last, rel=1e-3)
 
 
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 def test_more_starts_find_nothing_better(case):
     """The default run (zero start = ``fixed``) already found the optimum: starting also from the
     ``pinv`` and ``local`` motions gives no J lower by more than 1e-4 relative."""
