@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from base_reaction_planner.core import planner
-from base_reaction_planner.core.cost import COST_CASES
+from base_reaction_planner.core.cost import WRENCH_COSTS as COST_CASES
 from base_reaction_planner.core.errors import PlanningError
 from base_reaction_planner.core.plan import combined_from, integrate
 

@@ -150,7 +150,8 @@ def plan_to_dict(plan, free_floating=None, base=None) -> dict:
         "summary": _plain(plan.summary.as_dict()),
         "executable": bool(plan.executable),
         "notes": [str(n) for n in plan.notes],
-        "weights": {"force": _plain(plan.weights.force), "moment": _plain(plan.weights.moment)},
+        "weights": {"force": _plain(plan.weights.force), "moment": _plain(plan.weights.moment),
+                    "momentum": _plain(plan.weights.momentum)},
         "jumps": jumps,
         "momentum": [{"t": tk, "linear": p, "angular": ang}
                      for tk, p, ang in zip(t, _rows(plan.linear_momentum), _rows(plan.angular_momentum))],

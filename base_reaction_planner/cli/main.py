@@ -109,8 +109,8 @@ def build_parser(methods, costs, timings=()) -> argparse.ArgumentParser:
                         help=f"planning method, repeatable or comma list (default: all: {', '.join(methods)})")
     parser.add_argument("--cost", action="append", default=None, metavar="CASE",
                         help=f"cost case, repeatable or comma list: {', '.join(costs)} (default: the report's "
-                             "three, force, moment, combined; momentum is int |L|^2 dt, taken by global and answered "
-                             "by fixed and pinv)")
+                             "three, force, moment, combined; momentum is int |L|^2 dt, taken by global and local and "
+                             "answered by fixed and pinv)")
     parser.add_argument("--time-step", type=float, default=None, metavar="S",
                         help="optimisation step of the per-step methods [s] (default: config time_step)")
     parser.add_argument("--duration", type=float, default=None, metavar="S", help="motion time T [s]")

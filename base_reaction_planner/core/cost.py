@@ -100,8 +100,9 @@ def case_weights(case: str) -> CostWeights:
     raise InvalidRequest(f"cost case {case!r} has no fixed weights; known cases: {COST_CASES}")
 
 
-MOMENTUM_METHODS = ("method 'global' with timing 'cycloid' optimises it; 'fixed' and 'pinv' (whose motion ignores "
-                    "the cost) answer it with their own motion under timing 'cycloid' or 'time_optimal'")
+MOMENTUM_METHODS = ("method 'global' with timing 'cycloid' optimises it, 'local' with timing 'cycloid' (shape_degree "
+                    "<= 2) minimises it at each step's end; 'fixed' and 'pinv' (whose motion ignores the cost) answer "
+                    "it with their own motion under timing 'cycloid' or 'time_optimal'")
 """Who takes the ``momentum`` cost, as the refusals say it."""
 
 

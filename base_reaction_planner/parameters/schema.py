@@ -161,7 +161,9 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     _request("max_angular_acceleration", "float", "default bound on the tool's angular acceleration |omega_dot| for "
              "task pose [rad/s^2]", low=1e-9, high=1e6),
     _setting("time_step", "float", "default optimisation step of the per-step methods [s]", low=1e-4, high=1e3),
-    _request("cost", "str", "default cost case", choices=COST_CASES),
+    _request("cost", "str", "default cost case (momentum: the integral of |L|^2, the arm's angular momentum about "
+             "the base origin; method global with timing cycloid optimises it, local per step, fixed and pinv answer it)",
+             choices=COST_CASES),
     _request("method", "str", "default planning method", choices=METHODS),
     _setting("sample_period", "float", "output sample spacing [s]", low=1e-4, high=10.0),
     _setting("cycloid_root", "str", "cycloid root: upper (report's c) or lower", choices=ROOTS),

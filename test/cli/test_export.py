@@ -59,7 +59,7 @@ def test_json_has_exactly_the_specified_keys(any_plan):
     assert all(set(j) == JUMP_KEYS for j in data["jumps"])
     assert all(set(p) == MOMENTUM_KEYS for p in data["momentum"])
     assert data["free_floating"] is None  # no base body given
-    assert set(data["weights"]) == {"force", "moment"}
+    assert set(data["weights"]) == {"force", "moment", "momentum"}
     assert set(data["summary"]) == set(any_plan.summary.as_dict())
 
 
@@ -93,7 +93,8 @@ def test_json_values_equal_the_plan(any_plan):
     assert data["duration"] == plan.problem.duration and data["max_acceleration"] == plan.problem.max_acceleration
     assert (data["method"], data["cost"], data["executable"]) == (plan.method, plan.cost, plan.executable)
     assert data["notes"] == list(plan.notes)
-    assert data["weights"] == {"force": plan.weights.force, "moment": plan.weights.moment}
+    assert data["weights"] == {"force": plan.weights.force, "moment": plan.weights.moment,
+                               "momentum": plan.weights.momentum}
     assert data["summary"] == plan.summary.as_dict()
 
 
@@ -269,3 +270,13 @@ def test_a_free_floating_prediction_is_exported(tmp_path, fixed_plan):
                               "tool_x[m]", "tool_y[m]", "tool_z[m]"]
     np.testing.assert_allclose(table[:, start:start + 3], motion.base_position, rtol=0, atol=1e-15)
     np.testing.assert_allclose(table[:, -3:], motion.tool_position, rtol=0, atol=1e-15)
+
+
+def test_json_of_a_momentum_plan_carries_its_weight_and_integral():
+    from base_reaction_planner.core import planner
+    from helpers.planning_fixtures import report_problem
+
+    plan = planner.plan(report_problem(), "pinv", "momentum")
+    data = export.plan_to_dict(plan)
+    assert data["cost"] == "momentum" and data["weights"] == {"force": 0.0, "moment": 0.0, "momentum": 1.0}
+    assert data["summary"]["cost_integral"] == data["summary"]["cost_integrals"]["momentum"] > 0.0

@@ -53,6 +53,19 @@ def test_fixed_force_writes_the_files_and_a_table_row(tmp_path, capsys):
         data["summary"]["peak_angular_momentum"], rel=1e-3)
 
 
+def test_the_momentum_cost_is_planned_where_offered_and_refused_with_the_reason_elsewhere(tmp_path, capsys):
+    code, out, err = run_cli(capsys, "--method", "fixed,local,report", "--cost", "momentum", "--out", tmp_path,
+                             "--no-plots")
+    assert code == 1  # report refuses the momentum case; fixed answers it, local minimises it per step
+    assert [r[:2] for r in table_rows(out)] == [["fixed", "momentum"], ["local", "momentum"]]
+    data = json.loads((tmp_path / "fixed_momentum.json").read_text())
+    assert data["summary"]["cost_integral"] == data["summary"]["cost_integrals"]["momentum"]
+    row = next(r for r in table_rows(out) if r[:2] == ["fixed", "momentum"])
+    assert row[cli.COLUMNS.index(("int B dt", ">"))].endswith("N^2 m^2 s^3")
+    assert "report (cost momentum)" in err and "cost 'momentum' is not offered by method 'report'" in err
+    assert not (tmp_path / "report_momentum.json").exists()
+
+
 def test_flags_reach_the_plan(tmp_path, capsys):
     goal = [1.3, -0.3, 0.3]
     code, _, err = run_cli(capsys, "--method", "fixed", "--cost", "combined", "--out", tmp_path, "--no-plots",

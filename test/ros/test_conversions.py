@@ -426,3 +426,8 @@ def test_a_pose_response_says_what_the_tool_did(arm_params, srv):
     response = conv.fill_response(srv.Response(), turn, PlanResult(plan, plan, '', 0.1))
     assert 'task pose: the tool holds its start orientation' in response.message
     assert 'largest orientation error' in response.message
+
+
+def test_the_momentum_cost_is_a_request_cost(params):
+    resolved = conv.resolve_request(make_request(cost='momentum', method='fixed'), configured(params))
+    assert (resolved.method, resolved.cost) == ('fixed', 'momentum')

@@ -74,7 +74,9 @@ class StepProblem:
     """B(C) at the end of one step, for a batch of candidate coefficient matrices.
 
     ``end``: the path's (r, v, v̇) at t₁ if already known (the step loop evaluates them for every step at once);
-    ``compiled``: whether the compiled optimisers serve it (:mod:`.compiled_search`; None: ask).
+    ``compiled``: whether the compiled optimisers serve it (:mod:`.compiled_search`; None: ask). The ``momentum``
+    cost (w₃ > 0) adds √w₃ L(t₁) to the residuals, L the arm's angular momentum about the base origin at the step
+    end; the compiled optimisers, which evaluate the wrench only, do not serve it.
     """
 
     def __init__(self, problem: PlanningProblem, path: StraightLinePath | PosePath, resolver: Resolver, weights: CostWeights,
@@ -93,7 +95,9 @@ class StepProblem:
         self.evaluations = 0
         self._last = None
         self.sqrt_w = np.sqrt([weights.force] * 3 + [weights.moment] * 3)
-        self.compiled = compiled_search.enabled(resolver.dim) if compiled is None else compiled
+        self.sqrt_momentum = float(np.sqrt(weights.momentum))  # √w₃ on L at the step end
+        compiled = compiled_search.enabled(resolver.dim) if compiled is None else compiled
+        self.compiled = compiled and weights.wrench_only
 
     @cached_property
     def _predictor(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -169,10 +173,13 @@ class StepProblem:
                 if hits.size:
                     k = hits[:1]
                     return tuple(x[k] for x in self._last[1:])
-        q, _, _, dynamics = self._motion(c)
+        q, qd, _, dynamics = self._motion(c)
         self.evaluations += q.shape[0]
         force, moment = dynamics.base_force, dynamics.base_moment
-        out = (np.hstack([force, moment]) * self.sqrt_w, force, moment, q)
+        residual = np.hstack([force, moment]) * self.sqrt_w
+        if self.sqrt_momentum > 0.0:
+            residual = np.hstack([residual, self.sqrt_momentum * momentum(self.chain, q, qd)[1]])
+        out = (residual, force, moment, q)
         self._last = (c.copy(),) + out
         return out
 
@@ -510,9 +517,14 @@ def _acceleration_step_note(steps_q: tuple[AccelerationStep, ...]) -> str:
 
 def plan_stepwise(problem: PlanningProblem, objective: Objective, method: str) -> Plan:
     """Plan with the per-step scheme; ``method`` is ``"report"`` or ``"local"``."""
-    refuse_momentum(objective.weights, f"method {method!r}",
-                    "its step optimisers (NumPy and compiled) minimise B at each step's end from the base wrench "
-                    "they evaluate there, and the arm's momentum is not among what they evaluate")
+    if method == "report":
+        refuse_momentum(objective.weights, "method 'report'",
+                        "with every coefficient of C free, |L|² at a step's end depends on that end's position and "
+                        "velocity alone, and the search drifts the redundant joints until the line leaves the "
+                        "workspace")
+    elif problem.settings.shape_degree > 2:
+        refuse_momentum(objective.weights, f"method 'local' with shape_degree {problem.settings.shape_degree}",
+                        "L at a step's end fixes two of each joint's free coefficients, not more")
     started = time.perf_counter()
     path = problem.path()
     resolver = problem.resolver()

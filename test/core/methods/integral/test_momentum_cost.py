@@ -97,12 +97,45 @@ def test_plan_cases_takes_it_beside_the_report_s_cases():
 # --- what is not offered ----------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("method, timing", [("local", "cycloid"), ("report", "cycloid"), ("fixed", "optimal"),
-                                            ("global", "optimal"), ("fixed", "min_peak")])
-def test_methods_and_timings_that_cannot_minimise_it_refuse_it_and_say_who_can(method, timing):
+@pytest.mark.parametrize("method, settings", [("report", {}), ("fixed", {"timing": "optimal"}),
+                                              ("global", {"timing": "optimal"}), ("fixed", {"timing": "min_peak"}),
+                                              ("local", {"shape_degree": 3})])
+def test_methods_and_timings_that_cannot_minimise_it_refuse_it_and_say_who_can(method, settings):
     with pytest.raises(InvalidRequest, match=r"cost 'momentum' is not offered by .*method 'global' with timing "
                                              r"'cycloid' optimises it"):
-        planner.plan(report_problem(timing=timing), method, "momentum")
+        planner.plan(report_problem(**settings), method, "momentum")
+
+
+# --- local: |L|² at each step's end -------------------------------------------------------------------------------
+
+
+def test_local_step_residuals_carry_the_momentum_at_the_step_end_and_skip_the_compiled_optimisers():
+    from base_reaction_planner.core.cost import FORCE, MOMENTUM
+    from base_reaction_planner.core.methods.stepwise.scheme import StepProblem
+
+    problem = report_problem()
+    path, resolver = problem.path(), problem.resolver()
+    args = (problem, path, resolver)
+    step = StepProblem(*args, MOMENTUM, 0.0, 0.25, problem.start_positions, 1, compiled=True)
+    wrench = StepProblem(*args, FORCE, 0.0, 0.25, problem.start_positions, 1, compiled=True)
+    assert not step.compiled and wrench.compiled
+    c = np.array([[[0.3, -0.4]]])
+    residual = step.residuals(c)[0]
+    q, qd, _ = step.end_states(c)
+    np.testing.assert_allclose(residual[:, 6:], momentum(problem.chain, q, qd)[1], rtol=1e-12)
+    assert np.all(residual[:, :6] == 0.0) and np.max(np.abs(residual[:, 6:])) > 0.0
+
+
+@pytest.mark.parametrize("name", ["report", "seven"])
+def test_local_momentum_plan_lowers_the_momentum_integral(name):
+    from helpers.planning_fixtures import seven_problem
+
+    problem = report_problem() if name == "report" else seven_problem()
+    plan = planner.plan(problem, "local", "momentum")
+    check_plan(plan)
+    assert plan.summary.cost_integral == pytest.approx(_momentum_integral(plan), rel=1e-12)
+    for other in (planner.plan(problem, "fixed", "momentum"), planner.plan(problem, "local", "force")):
+        assert _momentum_integral(plan) < _momentum_integral(other), other.method
 
 
 def test_time_optimal_fixed_answers_it():
@@ -116,7 +149,7 @@ def test_time_optimal_fixed_answers_it():
 def test_on_an_arm_without_acceleration_limits_the_momentum_optimum_passes_every_check():
     """The 7-joint DH chain at 2 rad/s, no acceleration limits: the momentum optimum would jump the redundant
     joints to speed at t = 0+; the default acceleration bounds keep it resolved by the output grid."""
-    problem = corpus.problem("seven_dof")
+    problem = corpus.problem("seven_dof", global_tolerance=1e-3)  # a shorter refinement: the layer is there at once
     assert np.all(np.isinf(problem.chain.acceleration_limits))
     plan = planner.plan(problem, "global", "momentum")
     assert plan.method == "global" and not _fell_back(plan) and plan.executable
