@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 
 from base_reaction_planner.core import checks, planner
-from base_reaction_planner.core.cost import COST_CASES
+from base_reaction_planner.core.cost import WRENCH_COSTS as COST_CASES
 from base_reaction_planner.core.errors import JointLimitViolation
 from base_reaction_planner.core.methods.integral.default_bounds import (
     RESOLVED_SAMPLES,

@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from base_reaction_planner.core import planner
-from base_reaction_planner.core.cost import COST_CASES
+from base_reaction_planner.core.cost import WRENCH_COSTS
 from base_reaction_planner.core.model import newton_euler as ne
 from helpers.planning_fixtures import REPORT_DURATION, report_plan
 
 
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 def test_local_ends_with_zero_acceleration_and_no_base_wrench(case):
     plan = report_plan("local", case)
     assert np.max(np.abs(plan.accelerations[-1])) <= 1e-12
@@ -63,7 +63,7 @@ def test_local_counts_an_acceleration_step_at_every_step_boundary():
         assert np.max(np.abs(left - step.acceleration_before)) < 0.3 * step.size + 1e-3
 
 
-@pytest.mark.parametrize("case", COST_CASES)
+@pytest.mark.parametrize("case", WRENCH_COSTS)
 def test_report_jumps_once_per_step_start_and_once_at_the_stop(case):
     plan = report_plan("report", case)
     np.testing.assert_allclose([j.time for j in plan.jumps], np.arange(21) * 0.1, atol=1e-12)
