@@ -202,3 +202,13 @@ def test_the_output_grid_overshoot_of_the_momentum_limit_is_measured():
     unlimited = dataclasses.replace(problem, settings=dataclasses.replace(problem.settings,
                                                                           max_base_angular_momentum=0.0))
     assert refinement._overshoot(unlimited, free.positions, free.velocities, free.accelerations)[1][2] == 0.0
+
+
+@pytest.mark.parametrize("method", ["global", "local", "fixed"])
+def test_a_goal_already_reached_is_the_at_rest_plan_with_no_momentum(method):
+    from base_reaction_planner.core.model import kinematics as kin
+    from helpers.planning_fixtures import REPORT_START
+
+    problem = report_problem(goal=kin.forward_kinematics(report_problem().chain, REPORT_START))
+    plan = planner.plan(problem, method, "momentum")
+    assert plan.cost == "momentum" and plan.summary.cost_integral == 0.0 and _peak(plan) == 0.0
