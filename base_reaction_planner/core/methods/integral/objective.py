@@ -15,8 +15,10 @@ path (:mod:`.sensitivity`). L is the arm's angular momentum about the base
 origin (the ``momentum`` cost, weight w₃): L = A(q) q̇ from the q and q̇ among
 the outputs, its derivative dL/dz = ∂L/∂q dq/dz + A(q) dq̇/dz one complex step
 of :func:`...model.newton_euler.momentum` along (dq/dz, dq̇/dz) per column of
-z, batched over the nodes; its curvature enters as Gauss–Newton only
-(2 w₃ dLᵀdL), also in the "exact" Hessian. A tiny regularisation ε Σ_n w_n |q̇_r(t_n)|² (ε of
+z, batched over the nodes; its curvature in the exact Hessian is that of
+L(q, q̇) (central differences of those complex steps) plus that of q and q̇
+in z (:meth:`...sensitivity.PathSensitivity.curvature` with ∂(λᵀL)/∂(q, q̇)
+as weights), as for the wrench. A tiny regularisation ε Σ_n w_n |q̇_r(t_n)|² (ε of
 order 1e-9 of J, see the planner) picks the least redundant motion among
 motions of equal cost: a joint that does not change the base reaction (a
 wrist roll whose body's centre of mass lies on its axis, for the force) then
@@ -48,6 +50,7 @@ from base_reaction_planner.core.solvers.sqp import EvaluationFailure
 JERK = 4  # the hull label of a jerk bound (0–3: position, velocity, acceleration, effort)
 SCREEN = 0.25  # node constraints further than this fraction of their limit from it stay out of the subproblems
 INSIDE = 2e-6  # every limit is moved in by this fraction: a solution within the optimiser's tolerance is within it
+MOMENTUM_CURVATURE_STEP = 1e-5  # central-difference step in (q, q̇) for L's curvature, along each q_r column's u
 
 
 class IntegralProblem:
@@ -235,6 +238,7 @@ class IntegralProblem:
         gradient_z = np.einsum("nki,nk->ni", d_reactions, 2.0 * self.square_weights * reactions)
         gradient_z[:, r:2 * r] += 2.0 * self.rate_weights[:, None] * qdr
         gauss_newton = 2.0 * np.einsum("nki,nk,nkj->nij", d_reactions, self.square_weights, d_reactions)
+        angular_weights = 2.0 * self.square_weights[:, 6:9] * reactions[:, 6:9]  # λ_L (N, 3) of ∇²(λ_Lᵀ L)
         rate_block = np.arange(r, 2 * r)
         gauss_newton[:, rate_block, rate_block] += 2.0 * self.rate_weights[:, None]
         if self.wrench_limited.size and multipliers is not None:  # ν (|R|²/R²max − 1): 2ν/R²max (dRᵀdR + R·d²R)
@@ -245,8 +249,14 @@ class IntegralProblem:
                 rows = slice(3 * which, 3 * which + 3)
                 gauss_newton += 2.0 * scaled[:, column, None, None] * np.einsum("nki,nkj->nij", d_reactions[:, rows],
                                                                                  d_reactions[:, rows])
-                if exact and which < 2:  # L is not among y: its own curvature stays out (Gauss–Newton only)
+                if exact and which < 2:
                     weights[:, rows] += 2.0 * scaled[:, column, None] * y[:, rows]
+                elif exact:  # L is not among y: its weight λ_L goes through L's own curvature below
+                    angular_weights = angular_weights + 2.0 * scaled[:, column, None] * reactions[:, 6:9]
+        if exact and self.uses_momentum and np.any(angular_weights):
+            through_y, own = self._momentum_curvature(y, dy, angular_weights)
+            weights[:, 6:6 + 2 * self.m] += through_y
+            gauss_newton += own
         if exact:
             gauss_newton = gauss_newton + self.sens.curvature(qr, qdr, qddr, weights, dy)
         per_node = gauss_newton.reshape(n, 3, r, 3, r)
@@ -261,6 +271,37 @@ class IntegralProblem:
         rows = np.vstack([self._constraint_jacobian(dy, near), self.hull,
                           self._wrench_jacobian(reactions, d_reactions, wrench_near)])
         return self.cost(reactions) + self._regularisation(x), grad, hess, c, (index, rows)
+
+    def _momentum_curvature(self, y: np.ndarray, dy: np.ndarray, angular_weights: np.ndarray):
+        """∇²_z (λᵀL) per node in two parts, for weights λ (N, 3) on L:
+
+        * g = ∂(λᵀL)/∂(q, q̇) (N, 2m): weights on the outputs' q and q̇ columns, whose own curvature in z
+          (through IK) :meth:`PathSensitivity.curvature` adds;
+        * H (N, 3r, 3r) = D²(λᵀL)[u_i, u_j], u_i = (dq/dz_i, dq̇/dz_i): L's curvature in (q, q̇). Only the q_r
+          and q̇_r columns have a u (L does not depend on q̈), and L = A(q)q̇ is linear in q̇, so H is central
+          differences along the q_r columns' u of the complex-step derivatives along every u.
+        """
+        m, r, h = self.m, self.r, COMPLEX_STEP
+        n = y.shape[0]
+        state = y[:, 6:6 + 2 * m]  # (q, q̇) per node
+        u = np.swapaxes(dy[:, 6:6 + 2 * m, :2 * r], 1, 2)  # (N, 2r, 2m)
+
+        def derivatives(points, directions):  # (N, P, 2m), (N, D, 2m) -> dL along each direction, (N, P, D, 3)
+            c = (points[:, :, None, :] + 1j * h * directions[:, None, :, :]).reshape(-1, 2 * m)
+            shape = (n, points.shape[1], directions.shape[1], 3)
+            return (momentum(self.sens.chain, c[:, :m], c[:, m:])[1].imag / h).reshape(shape)
+
+        unit = np.broadcast_to(np.eye(2 * m), (n, 2 * m, 2 * m))
+        through_y = np.einsum("nka,na->nk", derivatives(state[:, None], unit)[:, 0], angular_weights)
+        step = MOMENTUM_CURVATURE_STEP / np.linalg.norm(u[:, :r], axis=2)  # (N, r): |u| >= 1 (dq_r/dq_r = 1)
+        shifts = step[:, :, None] * u[:, :r]
+        d = derivatives(np.concatenate([state[:, None] + shifts, state[:, None] - shifts], axis=1), u)
+        second = np.einsum("njia,na->nji", d[:, :r] - d[:, r:], angular_weights) / (2.0 * step[:, :, None])
+        own = np.zeros((n, 3 * r, 3 * r))
+        own[:, :r, :r] = 0.5 * (second[:, :, :r] + np.swapaxes(second[:, :, :r], 1, 2))
+        own[:, :r, r:2 * r] = second[:, :, r:]
+        own[:, r:2 * r, :r] = np.swapaxes(second[:, :, r:], 1, 2)
+        return through_y, own
 
     def _wrench_jacobian(self, y: np.ndarray, dy: np.ndarray, flat: np.ndarray) -> np.ndarray:
         """∇c of the base-wrench and momentum rows ``flat`` (indices into their node-major block), (M, size·r),

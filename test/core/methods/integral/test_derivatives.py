@@ -212,3 +212,35 @@ def test_momentum_cost_gradient_and_limit_rows_equal_differences(name, monkeypat
     without = _momentum_nlp(name)
     without.square_weights[:, 6:] = 0.0  # J without w₃: the L term is what moved the gradient
     assert np.max(np.abs(without.derivatives(x, None, exact=False)[1] - g)) > 1e-3 * np.max(np.abs(g))
+
+
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+def test_exact_hessian_with_the_momentum_term_and_rows_equals_differences(name, monkeypatch):
+    """The exact Hessian of J with w₃|L|² (L's curvature in q, q̇ and theirs in z), and Σ ν ∇²c of the |L|² rows,
+    against central differences of the exact gradient and of the rows' Jacobian."""
+    monkeypatch.setattr(objective, "SCREEN", 1e9)
+    probe = _momentum_nlp(name)
+    x = _point(probe, 8)
+    peak = float(np.max(np.linalg.norm(probe.reactions(probe.outputs(x)[0])[:, 6:], axis=1)))
+    nlp = _momentum_nlp(name, limit=0.9 * peak)
+    _, g, hess, c, (index, _) = nlp.derivatives(x, None, exact=True)
+    mu = np.zeros(c.size)
+    rows = nlp.sens.t.size
+    mu[c.size - rows:] = np.random.default_rng(9).uniform(0.0, 1.0, size=rows)  # on the |L|² rows only
+    _, _, h_mu, _, _ = nlp.derivatives(x, mu, exact=True)
+    h = 1e-5
+    h_fd, hess_c_fd = np.zeros_like(hess), np.zeros_like(hess)
+    for k in range(x.size):
+        e = np.zeros_like(x)
+        e[k] = h
+        (_, gp, _, _, (ip, jp)), (_, gm, _, _, (im, jm)) = (nlp.derivatives(x + s, None, exact=False) for s in (e, -e))
+        assert np.array_equal(ip, index) and np.array_equal(im, index)
+        h_fd[:, k] = (gp - gm) / (2 * h)
+        hess_c_fd[:, k] = mu[index] @ (jp - jm) / (2 * h)
+    assert np.max(np.abs(hess - h_fd)) <= 1e-5 * np.max(np.abs(hess))
+    np.testing.assert_allclose(hess, hess.T, atol=1e-9 * np.max(np.abs(hess)))
+    h_gn = nlp.derivatives(x, None, exact=False)[2]
+    assert np.max(np.abs(h_gn - h_fd)) > 1e-3 * np.max(np.abs(hess))  # the curvature is there to be missed
+    # Σ ν ∇²c: the multiplier's exact part less the Gauss–Newton part both models share (2ν/L² dLᵀdL)
+    curvature = h_mu - hess
+    assert np.max(np.abs(curvature - hess_c_fd)) <= 1e-4 * np.max(np.abs(hess_c_fd))
