@@ -51,7 +51,7 @@ DEFAULT_FOOTNOTE = (
 
 CASES = ("force", "moment", "combined", "momentum")
 CASE_LABELS = {"force": "Case 1: min |F0|", "moment": "Case 2: min |N0|", "combined": "Case 3: combined (eq. 38)",
-               "momentum": "min |L| (momentum)"}
+               "momentum": "min |L|, the arm's momentum"}
 CASE_COLORS = {"force": "tab:blue", "moment": "tab:red", "combined": "tab:green", "momentum": "tab:purple"}
 BASELINE_STYLES = {
     "fixed": {"color": "0.35", "linestyle": (0, (6, 3)), "linewidth": 1.4},
