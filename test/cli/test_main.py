@@ -53,6 +53,19 @@ def test_fixed_force_writes_the_files_and_a_table_row(tmp_path, capsys):
         data["summary"]["peak_angular_momentum"], rel=1e-3)
 
 
+def test_the_momentum_cost_is_planned_where_offered_and_refused_with_the_reason_elsewhere(tmp_path, capsys):
+    code, out, err = run_cli(capsys, "--method", "fixed,local,report", "--cost", "momentum", "--out", tmp_path,
+                             "--no-plots")
+    assert code == 1  # report refuses the momentum case; fixed answers it, local minimises it per step
+    assert [r[:2] for r in table_rows(out)] == [["fixed", "momentum"], ["local", "momentum"]]
+    data = json.loads((tmp_path / "fixed_momentum.json").read_text())
+    assert data["summary"]["cost_integral"] == data["summary"]["cost_integrals"]["momentum"]
+    row = next(r for r in table_rows(out) if r[:2] == ["fixed", "momentum"])
+    assert row[cli.COLUMNS.index(("int B dt", ">"))].endswith("N^2 m^2 s^3")
+    assert "report (cost momentum)" in err and "cost 'momentum' is not offered by method 'report'" in err
+    assert not (tmp_path / "report_momentum.json").exists()
+
+
 def test_flags_reach_the_plan(tmp_path, capsys):
     goal = [1.3, -0.3, 0.3]
     code, _, err = run_cli(capsys, "--method", "fixed", "--cost", "combined", "--out", tmp_path, "--no-plots",
@@ -111,8 +124,8 @@ def test_all_cases_run_gives_one_row_and_two_files_per_run(figures_run):
     code, out, err, out_dir = figures_run
     assert code == 0, err
     rows = table_rows(out)
-    assert [r[:2] for r in rows] == [[m, c] for m in ("fixed", "local") for c in cost.COST_CASES]
-    for method, case in ((m, c) for m in ("fixed", "local") for c in cost.COST_CASES):
+    assert [r[:2] for r in rows] == [[m, c] for m in ("fixed", "local") for c in cost.WRENCH_COSTS]
+    for method, case in ((m, c) for m in ("fixed", "local") for c in cost.WRENCH_COSTS):
         assert (out_dir / f"{method}_{case}.csv").is_file()
         assert (out_dir / f"{method}_{case}.json").is_file()
 
