@@ -70,7 +70,7 @@ def _new_figure(title: str, footnote: str):
     ax.set_title(title, fontsize=11)
     ax.grid(True, alpha=0.3)
     if footnote:
-        fig.text(0.01, 0.01, footnote, fontsize=7, color="0.3", ha="left", va="bottom", wrap=True)
+        _footnote(fig, footnote, color="0.3")
     fig.subplots_adjust(left=0.08, right=0.72, top=0.9, bottom=0.16)
     return fig, ax
 
@@ -165,6 +165,11 @@ def _floor_at_zero(ax, plans_by_case: dict) -> None:
     ax.set_ylim(-0.14 * high if jumps else 0.0, high)
     if jumps:
         ax.set_yticks([v for v in ax.get_yticks() if 0.0 <= v <= high])
+
+
+def _footnote(fig: Figure, text: str, color: str = "0.4") -> None:
+    """The figure's small print at its bottom left, wrapped at the figure's edge (an arm's joint list is long)."""
+    fig.text(0.01, 0.01, text, fontsize=7, color=color, ha="left", va="bottom", wrap=True)
 
 
 def _legend(ax) -> None:
@@ -281,7 +286,7 @@ def comparison_figure(plans_by_method: dict, case: str, footnote: str = DEFAULT_
     axes[0].set_title(f"Base reaction of every method, cost case '{case}' ({CASE_LABELS.get(case, case)})")
     _legend(axes[0])
     fig.subplots_adjust(left=0.08, right=0.72, bottom=0.1, top=0.94, hspace=0.08)
-    fig.text(0.01, 0.01, footnote, fontsize=7, color="0.4")
+    _footnote(fig, footnote)
     return fig
 
 
@@ -306,7 +311,7 @@ def _time_panels(curves: dict, labels: tuple[str, ...], title: str, footnote: st
     axes[0].set_title(title)
     _legend(axes[0])
     fig.subplots_adjust(left=0.08, right=0.72, bottom=0.1, top=0.94, hspace=0.08)
-    fig.text(0.01, 0.01, footnote, fontsize=7, color="0.4")
+    _footnote(fig, footnote)
     return fig
 
 
@@ -442,7 +447,7 @@ def timing_figure(plans_by_timing: dict, case: str, footnote: str = DEFAULT_FOOT
                       f"({CASE_LABELS.get(case, case)})")
     _legend(axes[0])
     fig.subplots_adjust(left=0.08, right=0.66, bottom=0.06, top=0.96, hspace=0.1)
-    fig.text(0.01, 0.01, footnote, fontsize=7, color="0.4")
+    _footnote(fig, footnote)
     return fig
 
 
