@@ -34,7 +34,7 @@ from base_reaction_planner.core.plan import combined_from, integrate
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "test"))
-from run import machine  # noqa: E402
+from cases import machine  # noqa: E402
 
 from helpers import corpus  # noqa: E402
 

@@ -17,11 +17,9 @@ Times are the best of ``--repeat`` runs and their range (wall clock, ``time.perf
 from __future__ import annotations
 
 import argparse
-import os
-import platform
 import time
 
-import numpy as np
+from cases import machine  # this folder is on the path when a benchmark runs
 
 from base_reaction_planner.core import planner
 from base_reaction_planner.core.model.newton_euler import inverse_dynamics
@@ -79,19 +77,6 @@ def floor(repeat: int) -> tuple[float, int]:
 
     seconds, _, _ = best_time(check, max(repeat, 5))
     return seconds, t.size
-
-
-def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as handle:
-            for line in handle:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return (f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}")
 
 
 def main() -> None:

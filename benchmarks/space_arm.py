@@ -35,7 +35,8 @@ from base_reaction_planner.core.plan import combined_from
 from base_reaction_planner.core.problem import PlanningProblem
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from run import best_time, machine  # noqa: E402
+from cases import machine  # noqa: E402
+from run import best_time  # noqa: E402
 
 
 def spread(runs) -> str:

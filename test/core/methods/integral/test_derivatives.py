@@ -45,26 +45,30 @@ def _point(nlp: IntegralProblem, seed: int) -> np.ndarray:
     return 0.05 * np.random.default_rng(seed).standard_normal(nlp.size)
 
 
+def _central_differences(nlp: IntegralProblem, z: tuple, of, h: float = 1e-6):
+    """(column of z = (q_r, q̇_r, q̈_r), central difference of ``of``(outputs) along it) at every node, IK re-solved
+    at each perturbed point."""
+    for block, state in enumerate(z):
+        for i in range(nlp.r):
+            step = np.zeros_like(state)
+            step[:, i] = h
+            args = list(z)
+            args[block] = state + step
+            plus = of(nlp.sens.outputs(*args)[0])
+            args[block] = state - step
+            minus = of(nlp.sens.outputs(*args)[0])
+            yield block * nlp.r + i, (plus - minus) / (2 * h)
+
+
 @pytest.mark.parametrize("name", sorted(PROBLEMS))
 def test_output_derivatives_equal_central_differences(name):
     nlp = _nlp(name)
     qr, qdr, qddr = nlp.motion(_point(nlp, 1))
     y, dy, _ = nlp.sens.first_order(qr, qdr, qddr)
-    r = nlp.r
-    for block, state in enumerate((qr, qdr, qddr)):
-        for i in range(r):
-            h = 1e-6
-            step = np.zeros_like(state)
-            step[:, i] = h
-            args = [qr, qdr, qddr]
-            args[block] = state + step
-            plus = nlp.sens.outputs(*args)[0]
-            args[block] = state - step
-            minus = nlp.sens.outputs(*args)[0]
-            fd = (plus - minus) / (2 * h)
-            exact = dy[:, :, block * r + i]
-            scale = np.max(np.abs(exact), axis=0) + 1e-9
-            assert np.max(np.abs(exact - fd) / scale) <= 1e-5, (block, i)
+    for column, fd in _central_differences(nlp, (qr, qdr, qddr), lambda y: y):
+        exact = dy[:, :, column]
+        scale = np.max(np.abs(exact), axis=0) + 1e-9
+        assert np.max(np.abs(exact - fd) / scale) <= 1e-5, column
 
 
 @pytest.mark.parametrize("name", sorted(PROBLEMS))
@@ -163,22 +167,10 @@ def test_momentum_and_its_derivative_are_the_arms_and_equal_differences(name):
     np.testing.assert_allclose(reactions[:, 6:], momentum(nlp.sens.chain, q, y[:, 6 + m:6 + 2 * m])[1], rtol=1e-12)
     assert np.max(np.abs(reactions[:, 6:])) > 0.0
     d = nlp.reaction_derivatives(y, dy)[:, 6:]
-    r = nlp.r
-    for block, state in enumerate((qr, qdr, qddr)):
-        for i in range(r):
-            h = 1e-6
-            step = np.zeros_like(state)
-            step[:, i] = h
-            args = [qr, qdr, qddr]
-            args[block] = state + step
-            plus = nlp.reactions(nlp.sens.outputs(*args)[0])[:, 6:]
-            args[block] = state - step
-            minus = nlp.reactions(nlp.sens.outputs(*args)[0])[:, 6:]
-            fd = (plus - minus) / (2 * h)
-            exact = d[:, :, block * r + i]
-            scale = np.max(np.abs(d[:, :, :]), axis=(0, 2)) + 1e-12
-            assert np.max(np.abs(exact - fd) / scale) <= 1e-6, (block, i)
-    assert np.all(d[:, :, 2 * r:] == 0.0)  # L depends on q, q̇ only: not on q̈_r
+    scale = np.max(np.abs(d), axis=(0, 2)) + 1e-12
+    for column, fd in _central_differences(nlp, (qr, qdr, qddr), lambda y: nlp.reactions(y)[:, 6:]):
+        assert np.max(np.abs(d[:, :, column] - fd) / scale) <= 1e-6, column
+    assert np.all(d[:, :, 2 * nlp.r:] == 0.0)  # L depends on q, q̇ only: not on q̈_r
 
 
 @pytest.mark.parametrize("name", sorted(PROBLEMS))
