@@ -216,6 +216,15 @@ def _base_wrench_and_efforts(n, k, axes, points, rev, force, moment, out):
     out[k, 3], out[k, 4], out[k, 5] = -m0, -m1, -m2
 
 
+def _recursion_work(m, like):
+    """Zeroed work arrays of the recursions for m joints, of ``like``'s dtype: q̇, q̈ (m); ω, ω̇, v, a of the
+    bodies and the base (m + 1, 3); body forces and moments (m, 3); a 3-vector."""
+    dtype = like.dtype
+    return (np.zeros(m, dtype), np.zeros(m, dtype), np.zeros((m + 1, 3), dtype), np.zeros((m + 1, 3), dtype),
+            np.zeros((m + 1, 3), dtype), np.zeros((m + 1, 3), dtype), np.zeros((m, 3), dtype),
+            np.zeros((m, 3), dtype), np.zeros(3, dtype))
+
+
 def _kernel(frames, path, rates, joints, bodies, out):
     """Fill ``out`` (rows, 6 + 4m) with [F₀, N₀, q, q̇, q̈, τ] per row; see the module docstring.
 
@@ -229,16 +238,7 @@ def _kernel(frames, path, rates, joints, bodies, out):
     rev, red, non = joints
     masses, coms, inertias, gravity = bodies
     m = axes.shape[1]
-    dtype = out.dtype
-    qd = np.zeros(m, dtype)
-    qdd = np.zeros(m, dtype)
-    w = np.zeros((m + 1, 3), dtype)
-    wd = np.zeros((m + 1, 3), dtype)
-    vel = np.zeros((m + 1, 3), dtype)
-    acc = np.zeros((m + 1, 3), dtype)
-    force = np.zeros((m, 3), dtype)
-    moment = np.zeros((m, 3), dtype)
-    rhs = np.zeros(3, dtype)
+    qd, qdd, w, wd, vel, acc, force, moment, rhs = _recursion_work(m, out)
     for k in range(node.shape[0]):
         n = node[k]
         _joint_velocities(n, k, jn_inv, jr, v, qdr, red, non, qd, rhs)
@@ -305,12 +305,13 @@ def _compiled():
     import numba  # noqa: PLC0415 - optional, and heavy: only when the kernel is used
 
     global _cross, _joint_velocities, _forward_recursion, _joint_accelerations, _body_wrenches
-    global _base_wrench_and_efforts, _frames_row, _kernel
+    global _base_wrench_and_efforts, _frames_row, _recursion_work, _kernel
     _cross = numba.njit(cache=True, inline="always")(_cross)
     _joint_velocities, _forward_recursion, _joint_accelerations, _body_wrenches, _base_wrench_and_efforts = (
         numba.njit(cache=True)(f) for f in (_joint_velocities, _forward_recursion, _joint_accelerations,
                                             _body_wrenches, _base_wrench_and_efforts))
     _frames_row = numba.njit(cache=True)(_frames_row)
+    _recursion_work = numba.njit(cache=True)(_recursion_work)
     _kernel = numba.njit(cache=True)(_kernel)
     return _kernel, numba.njit(cache=True)(_frames_kernel)
 

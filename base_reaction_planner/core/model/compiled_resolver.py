@@ -239,16 +239,7 @@ def _outputs_row(k, frames, jac, v, a, qdr, qddr, q, red, non, kin, bodies, jn_i
     masses, coms, inertias, gravity = bodies
     rev = kin[5]
     m = axes.shape[1]
-    dtype = out.dtype
-    qd = np.zeros(m, dtype)
-    qdd = np.zeros(m, dtype)
-    w = np.zeros((m + 1, 3), dtype)
-    wd = np.zeros((m + 1, 3), dtype)
-    vel = np.zeros((m + 1, 3), dtype)
-    acc = np.zeros((m + 1, 3), dtype)
-    force = np.zeros((m, 3), dtype)
-    moment = np.zeros((m, 3), dtype)
-    rhs = np.zeros(3, dtype)
+    qd, qdd, w, wd, vel, acc, force, moment, rhs = base._recursion_work(m, out)
     base._joint_velocities(k, k, jn_inv, jr, v, qdr, red, non, qd, rhs)
     base._forward_recursion(k, axes, org, rev, qd, qdd, w, wd, vel, acc)  # q̈ = 0: J̇q̇
     base._joint_accelerations(k, k, tool, a, jn_inv, jr, qddr, red, non, w, wd, acc, qdd, rhs)
