@@ -127,23 +127,24 @@ def _dispatch(problem: PlanningProblem, method: Method, objective: Objective) ->
 
 
 def _checked(problem: PlanningProblem, method: Method, objective: Objective) -> Plan:
-    """The method's plan through every check; for ``global`` the fallback of the module docstring."""
+    """The method's plan through every check; for a method that ``falls_back`` (``global``) the fallback of the
+    module docstring."""
     try:
         plan = _run(problem, method, objective)
     except JointLimitViolation as exc:  # global: neither its optimum nor the held motion within the limits
-        if method.name != "global":
+        if not method.falls_back:
             raise
-        return _fallback(problem, objective, exc)
+        return _fallback(problem, method, objective, exc)
     try:
         return check_plan(plan)
     except CHECK_FAILURES as exc:
-        if method.name != "global":
+        if not method.falls_back:
             raise
-        return _fallback(problem, objective, exc)
+        return _fallback(problem, method, objective, exc)
 
 
-def _fallback(problem: PlanningProblem, objective: Objective, failure: PlanningError) -> Plan:
-    """The best plan of :data:`FALLBACK_METHODS` that passes every check, labelled ``global``; else ``failure``."""
+def _fallback(problem: PlanningProblem, method: Method, objective: Objective, failure: PlanningError) -> Plan:
+    """The best plan of :data:`FALLBACK_METHODS` that passes every check, labelled ``method``; else ``failure``."""
     allowed = TIMING_METHODS.get(problem.settings.timing, FALLBACK_METHODS)
     candidates = []
     for name in (m for m in FALLBACK_METHODS if m in allowed):
@@ -155,9 +156,9 @@ def _fallback(problem: PlanningProblem, objective: Objective, failure: PlanningE
         raise failure
     best = min(candidates, key=lambda p: p.summary.cost_integral)
     tried = ", ".join(m for m in FALLBACK_METHODS if m in allowed)
-    note = (f"the global optimum failed a check of the finished plan ({failure.code}: {failure}); this is the "
+    note = (f"the {method.name} optimum failed a check of the finished plan ({failure.code}: {failure}); this is the "
             f"{best.method} method's plan, the best of {tried} that passes every check")
-    return replace(best, method="global", notes=best.notes + (note,))
+    return replace(best, method=method.name, notes=best.notes + (note,))
 
 
 def _unique(problem: PlanningProblem, method: Method, objective: Objective) -> Plan:

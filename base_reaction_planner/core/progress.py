@@ -9,7 +9,6 @@ The planner tells two kinds of news:
 * **details**, keyword fields from the long loops, :func:`report`: a listener's ``reported(fields)``. Who
   reports what:
 
-  * a run when it starts: ``stage="run"``, ``method``, ``case`` (its cost case);
   * the global method, once per refinement level, before it is optimised: ``stage="refinement level"``,
     ``level`` (1, 2, ...), ``intervals`` (spline intervals), ``cost`` (J of the previous level, NaN at the first);
   * the SQP solver, once per iteration: ``stage="sqp iteration"``, ``iteration``, ``cost``;
@@ -78,7 +77,6 @@ def run(method: str, cost: str) -> Iterator[None]:
     token = _LISTENER.set((listener, depth + 1, outer if depth else method))
     if depth == 0:
         _tell(listener, "started", method, cost)
-    _tell(listener, "reported", {"stage": "run", "method": method, "case": cost})
     ok = False
     try:
         yield

@@ -59,8 +59,6 @@ class FeedbackPublisher:
     def __call__(self, fields: dict) -> None:
         if self._goal.is_cancel_requested:
             self._token.cancel(CANCELLED_BY_CLIENT)  # raised at the core's next check
-        if fields.get('stage') == 'run':  # a method starting (the CLI's progress line): its first report follows
-            return
         with self._lock:
             feedback = self.feedback
             new = (fields.get('stage') == 'refinement level' and fields.get('level') != feedback.level) or (

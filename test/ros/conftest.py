@@ -2,6 +2,8 @@
 
 import pytest
 
+from helpers.ros_rig import RosRig
+
 
 @pytest.fixture(scope='module')
 def srv():
@@ -9,3 +11,10 @@ def srv():
     from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
     return PlanPointToPoint
+
+
+@pytest.fixture(scope='module')
+def rig():
+    """One RosRig per test module: a server context for the planners it starts, a client node to call them."""
+    with RosRig() as r:
+        yield r

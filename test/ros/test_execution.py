@@ -33,7 +33,6 @@ from helpers.fake_controller import FakeTrajectoryController, control_msgs_actio
 from helpers.ros_rig import (
     PARAMS_FILE,
     TIMEOUT,
-    RosRig,
     call,
     core_plan,
     trajectory_arrays,
@@ -50,12 +49,6 @@ OVERRIDES = {
     'controller.interface': 'topic',
     'controller.connect_timeout': 5.0,
 }
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 @pytest.fixture(scope='module')

@@ -32,7 +32,7 @@ from base_reaction_planner import parameters
 from base_reaction_planner.ros import load_parameters as tool
 from helpers.paths import ROOT
 from helpers.ros_param_cli import dump
-from helpers.ros_rig import PARAMS_FILE, TIMEOUT, RosRig, assert_response_matches_plan, core_plan
+from helpers.ros_rig import PARAMS_FILE, TIMEOUT, assert_response_matches_plan, core_plan
 
 NODE = parameters.NODE_NAME
 ARM_PARAMS = ROOT / 'config' / 'space_arm_7dof.yaml'
@@ -47,12 +47,6 @@ def _writer():
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 # ------------------------------------------------------------------ the start-up params file

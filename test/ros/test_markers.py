@@ -19,18 +19,12 @@ import threading
 import numpy as np
 import pytest
 
-from helpers.ros_rig import PARAMS_FILE, RosRig, wait_for, wrench_arrays
+from helpers.ros_rig import PARAMS_FILE, wait_for, wrench_arrays
 
 NODE = 'base_reaction_planner'
 FORCE_SCALE, MOMENT_SCALE, ARROWS = 0.05, 0.03, 7
 OVERRIDES = {'wrench_publish_mode': 'burst', 'markers.force_scale': FORCE_SCALE,
              'markers.moment_scale': MOMENT_SCALE, 'markers.arrow_count': ARROWS}
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 @pytest.fixture(scope='module')

@@ -31,7 +31,6 @@ import pytest
 from helpers.ros_rig import (
     PARAMS_FILE,
     TIMEOUT,
-    RosRig,
     assert_response_matches_plan,
     call,
     call_fresh,
@@ -46,12 +45,6 @@ from helpers.ros_rig import (
 )
 
 FLOAT_EPS = float(np.finfo(np.float32).eps)
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 SHARED_OVERRIDES = {

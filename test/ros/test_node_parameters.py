@@ -21,7 +21,6 @@ from base_reaction_planner.parameters.params_file import flatten_tree
 from helpers.ros_rig import (
     PARAMS_FILE,
     TIMEOUT,
-    RosRig,
     assert_response_matches_plan,
     core_plan,
     wait_for,
@@ -203,12 +202,6 @@ def test_console_script_refuses_an_unknown_key(tmp_path):
 
 
 # ------------------------------------------------------- run-time changes
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 @pytest.fixture(scope='module')

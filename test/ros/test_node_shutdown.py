@@ -31,7 +31,6 @@ from base_reaction_planner import parameters
 from helpers.paths import ROOT
 from helpers.ros_rig import (
     TIMEOUT,
-    RosRig,
     call_fresh,
     compile_kernels,
     make_request,
@@ -51,12 +50,6 @@ def srv():
     from base_reaction_planner_interfaces.srv import PlanPointToPoint
 
     return PlanPointToPoint
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 @pytest.fixture(scope='module')

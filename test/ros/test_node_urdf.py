@@ -29,7 +29,6 @@ from base_reaction_planner import parameters
 from helpers.paths import ROOT
 from helpers.ros_rig import (
     TIMEOUT,
-    RosRig,
     assert_response_matches_plan,
     core_plan,
     trajectory_arrays,
@@ -41,12 +40,6 @@ ARM_URDF = (ROOT / "config" / "space_arm_7dof.urdf").read_text()
 NODE = parameters.NODE_NAME
 JOINTS = ["shoulder_roll_joint", "shoulder_yaw_joint", "shoulder_pitch_joint", "elbow_pitch_joint",
           "wrist_pitch_joint", "wrist_yaw_joint", "wrist_roll_joint"]
-
-
-@pytest.fixture(scope="module")
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 @pytest.fixture(scope="module")

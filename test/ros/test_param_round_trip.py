@@ -23,17 +23,11 @@ import yaml
 from base_reaction_planner import parameters
 from helpers.paths import ROOT
 from helpers.ros_param_cli import dump, load, set_text
-from helpers.ros_rig import PARAMS_FILE, TIMEOUT, RosRig, unique_namespace
+from helpers.ros_rig import PARAMS_FILE, TIMEOUT, unique_namespace
 
 NODE = parameters.NODE_NAME
 ARM_URDF = (ROOT / 'config' / 'space_arm_7dof.urdf').read_text(encoding='utf-8')
 READ_ONLY = 'start_type_description_service'  # rclpy's own, in every dump
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 def _any_node(path, directory):

@@ -21,18 +21,12 @@ import yaml
 
 from base_reaction_planner import parameters
 from helpers.paths import ROOT
-from helpers.ros_rig import TIMEOUT, RosRig, compile_kernels, make_request, wait_for
+from helpers.ros_rig import TIMEOUT, compile_kernels, make_request, wait_for
 
 ARM_PARAMS = ROOT / 'config' / 'space_arm_7dof.yaml'
 ARM_URDF = ROOT / 'config' / 'space_arm_7dof.urdf'
 CANCEL_BOUND = 3.0  # s from the cancel request to the result: generous for a loaded machine (printed)
 STATUS_SUCCEEDED, STATUS_CANCELED, STATUS_ABORTED = 4, 5, 6  # action_msgs/GoalStatus
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 @pytest.fixture(scope='module')

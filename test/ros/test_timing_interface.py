@@ -28,7 +28,6 @@ from base_reaction_planner.core.timing.timed_plan import cycloid_problem
 from base_reaction_planner.ros import conversions as conv
 from helpers.ros_rig import (
     PARAMS_FILE,
-    RosRig,
     assert_response_matches_plan,
     configured,
     make_request,
@@ -101,12 +100,6 @@ def test_response_duration_and_message_say_the_timing(srv, params):
 
 
 # ------------------------------------------------------------------ the service
-
-
-@pytest.fixture(scope='module')
-def rig():
-    with RosRig() as r:
-        yield r
 
 
 @pytest.fixture(scope='module')

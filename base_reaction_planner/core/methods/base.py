@@ -24,7 +24,8 @@ class Method:
     """A planning method.
 
     ``cost_free``: its motion does not depend on the cost case (planned once,
-    judged by each). Which methods plan under an optimised speed law is the
+    judged by each). ``falls_back``: a plan of it that fails a check is replaced by the best other plan that
+    passes them (:func:`~base_reaction_planner.core.planner.plan`). Which methods plan under an optimised speed law is the
     timing's business (:mod:`base_reaction_planner.core.timing.timed_plan`).
     """
 
@@ -32,3 +33,4 @@ class Method:
     summary: str
     plan: Callable[[PlanningProblem, Objective], Plan]
     cost_free: bool = False
+    falls_back: bool = False

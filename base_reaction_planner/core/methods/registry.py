@@ -16,7 +16,7 @@ from base_reaction_planner.core.settings import REQUEST_DEFAULTS
 
 REGISTRY: dict[str, Method] = {m.name: m for m in (
     Method("global", "the least integral cost ∫B dt over the whole motion, within every joint limit (default)",
-           plan_global),
+           plan_global, falls_back=True),
     Method("local", "the report's step-by-step optimisation with continuous velocities, the redundant joints' "
            "limits and a braking phase", plan_local),
     Method("report", "the report's step-by-step scheme as printed: B at each step end; joint velocities jump "

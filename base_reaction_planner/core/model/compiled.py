@@ -20,12 +20,11 @@ seconds) happens once per installation.
 
 from __future__ import annotations
 
-import functools
 import importlib.util
 import os
 import threading
 import weakref
-from functools import cache
+from functools import cache, wraps
 
 import numpy as np
 
@@ -41,7 +40,7 @@ def compile_once(load):
     run would compile the already compiled functions again, which Numba refuses."""
     done: list = []
 
-    @functools.wraps(load)
+    @wraps(load)
     def once():
         if not done:
             with _COMPILING:

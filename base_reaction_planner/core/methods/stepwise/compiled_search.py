@@ -483,8 +483,15 @@ def _compiled():
 def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brake: float, brake_length: float,
                         lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
                         ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`.step_limits.acceleration_bounds` compiled (one step of ``local`` costs it once)."""
-    lower, upper, velocity, acceleration = step_limits.moved_inside(lower, upper, velocity, acceleration)
+    """:func:`.step_limits.acceleration_bounds` compiled."""
+    return bounds_within(q0, qd0, dt, time_to_brake, brake_length,
+                         *step_limits.moved_inside(lower, upper, velocity, acceleration))
+
+
+def bounds_within(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brake: float, brake_length: float,
+                  lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`.step_limits.bounds_within` compiled (one step of ``local`` costs it once)."""
     lo, hi = np.empty(q0.shape[0]), np.empty(q0.shape[0])
     f = np.ascontiguousarray
     _compiled()[2](f(q0, dtype=float), f(qd0, dtype=float), float(dt), float(time_to_brake), float(brake_length),

@@ -28,14 +28,13 @@ import numpy as np
 from base_reaction_planner.core import cancellation, progress
 from base_reaction_planner.core.cost import CostWeights, Objective, refuse_momentum
 from base_reaction_planner.core.errors import PlanningError
-from base_reaction_planner.core.methods.stepwise import compiled_search
+from base_reaction_planner.core.methods.stepwise import compiled_search, step_limits
 from base_reaction_planner.core.methods.stepwise.hooke_jeeves import hooke_jeeves
 from base_reaction_planner.core.methods.stepwise.piecewise import (
     Segment,
     sample_segments,
     shape_at,
 )
-from base_reaction_planner.core.methods.stepwise.step_limits import acceleration_bounds
 from base_reaction_planner.core.model import compiled_resolver
 from base_reaction_planner.core.model.kinematics import chain_motion
 from base_reaction_planner.core.model.newton_euler import momentum
@@ -135,8 +134,8 @@ class StepProblem:
     @property
     def long(self) -> bool:
         """Whether the predictor starts from the held motion's end (the compiled optimisers, which predict
-        from q₀, do not serve such a step)."""
-        return self.base is not self.q0
+        from q₀, do not serve such a step); only a step longer than :data:`LONG_STEP` of the motion is checked."""
+        return self.t1 - self.t0 > LONG_STEP * self.problem.duration and self.base is not self.q0
 
     def _motion(self, coefficients: np.ndarray):
         """(q, q̇, q̈, dynamics) at t₁ for C of shape (B, r, k+1): IK from the predictor of eq. (26), eqs. (19)–(20),
@@ -293,7 +292,7 @@ def minimise_step(step: StepProblem, build, x0: np.ndarray, solver: str, options
     within ``bounds`` if given (Hooke–Jeeves: B at the point projected onto them)."""
     if x0.size == 0:
         return x0
-    if step.compiled and not (step.t1 - step.t0 > LONG_STEP * step.problem.duration and step.long):
+    if step.compiled and not step.long:
         if solver == "newton":
             x = compiled_search.newton(step, build, x0, bounds=bounds)
         else:
@@ -424,8 +423,8 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
     continuous = method == "local"
     solver = settings.report_step_solver if method == "report" else settings.step_solver
     chain = problem.chain
-    limits = (chain.lower_limits[red], chain.upper_limits[red], chain.velocity_limits[red],
-              chain.acceleration_limits[red])
+    limits = step_limits.moved_inside(chain.lower_limits[red], chain.upper_limits[red], chain.velocity_limits[red],
+                                      chain.acceleration_limits[red])  # once for every step's bounds
     q = problem.start_positions.copy()
     qdr_prev = np.zeros(r_count)
     coeffs = np.zeros((r_count, degree + 1))
@@ -434,7 +433,7 @@ def _optimise_steps(problem: PlanningProblem, path, resolver: Resolver, weights:
     count = boundaries.size - 1
     red_index = np.array(red, dtype=np.int64)
     compiled = compiled_search.enabled(resolver.dim)
-    bounds_of = compiled_search.acceleration_bounds if compiled else acceleration_bounds
+    bounds_of = compiled_search.bounds_within if compiled else step_limits.bounds_within
     for j, (t0, t1) in enumerate(zip(boundaries[:-1], boundaries[1:])):
         cancellation.check()
         progress.advance(j, count)

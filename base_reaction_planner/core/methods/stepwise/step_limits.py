@@ -53,7 +53,14 @@ def acceleration_bounds(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brak
     does what it can without breaking the acceleration limit, and the finished plan's limit check has the
     last word.
     """
-    lower, upper, velocity, acceleration = moved_inside(lower, upper, velocity, acceleration)
+    return bounds_within(q0, qd0, dt, time_to_brake, brake_length,
+                         *moved_inside(lower, upper, velocity, acceleration))
+
+
+def bounds_within(q0: np.ndarray, qd0: np.ndarray, dt: float, time_to_brake: float, brake_length: float,
+                  lower: np.ndarray, upper: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`acceleration_bounds` for limits already :func:`moved_inside` (a run of steps moves them once)."""
     room = brake_length / 1.5 + max(time_to_brake, 0.0)  # [s] of braking at a the end speed may need
     with np.errstate(invalid="ignore"):  # no acceleration limit and no room (local_brake_time 0): no bound
         speed = np.minimum(velocity, np.where(np.isinf(acceleration), np.inf, acceleration * room))
